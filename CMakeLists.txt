@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.16)
+project(yamabico_rl)
+
+# Learning and the simulator must run at full speed: never default to an unoptimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  message(STATUS "yamabico_rl: no CMAKE_BUILD_TYPE given, using RelWithDebInfo")
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-Wall -Wextra)
+
+set(YAMABICO_CATKIN_COMPONENTS
+  roscpp rospy std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs visualization_msgs
+  diagnostic_msgs diagnostic_updater dynamic_reconfigure rosgraph_msgs tf2 tf2_ros
+  tf2_geometry_msgs image_transport cv_bridge nodelet pluginlib)
+find_package(catkin REQUIRED COMPONENTS ${YAMABICO_CATKIN_COMPONENTS} message_generation)
+find_package(box2d REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# Every message, service and reconfigure file in its folder is part of the package.
+file(GLOB YAMABICO_MSG_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
+file(GLOB YAMABICO_SRV_FILES RELATIVE ${PROJECT_SOURCE_DIR}/srv ${PROJECT_SOURCE_DIR}/srv/*.srv)
+file(GLOB YAMABICO_CFG_FILES ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
+add_message_files(FILES ${YAMABICO_MSG_FILES})
+add_service_files(FILES ${YAMABICO_SRV_FILES})
+generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
+if(YAMABICO_CFG_FILES)
+  generate_dynamic_reconfigure_options(${YAMABICO_CFG_FILES})
+endif()
+
+catkin_package(
+  INCLUDE_DIRS include
+  CATKIN_DEPENDS ${YAMABICO_CATKIN_COMPONENTS} message_runtime
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+# One cmake/<area>.cmake per part of the package (core libraries, ROS wrappers, tools, tests).
+# Targets may refer to each other across parts: CMake resolves them once everything is read.
+file(GLOB YAMABICO_CMAKE_PARTS ${PROJECT_SOURCE_DIR}/cmake/*.cmake)
+list(SORT YAMABICO_CMAKE_PARTS)
+foreach(part ${YAMABICO_CMAKE_PARTS})
+  include(${part})
+endforeach()
+
+install(DIRECTORY launch config urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(EXISTS ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml)
+  install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+endif()

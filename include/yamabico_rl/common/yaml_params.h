@@ -1,0 +1,98 @@
+#pragma once
+/**
+ * @file yaml_params.h
+ * @brief Reads a configuration struct from a YAML file through its visit() description.
+ */
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+
+#include "yamabico_rl/common/params.h"
+
+namespace yamabico_rl {
+
+/** @brief Visitor that assigns fields from a YAML map; keys absent from the file keep their defaults. */
+class YamlParamReader {
+ public:
+  YamlParamReader(const YAML::Node& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  template <class T>
+  void operator()(const std::string& name, T& value, double, double, const char*) {
+    const YAML::Node node = lookup(name);
+    if (!node.IsDefined()) return;
+    try {
+      value = node.as<T>();
+    } catch (const YAML::Exception&) {
+      throw ParamError(source_ + ": key '" + name + "' has a value of the wrong type");
+    }
+  }
+  /** @brief Names of the keys that were found (to report unknown keys). */
+  const std::set<std::string>& used() const { return used_; }
+
+ private:
+  YAML::Node lookup(const std::string& name) {
+    // yaml-cpp's Node::operator= assigns content, not the handle: walk with reset() on const nodes.
+    YAML::Node node;
+    node.reset(root_);
+    std::string::size_type start = 0;
+    while (true) {
+      const auto slash = name.find('/', start);
+      const std::string part = name.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+      const YAML::Node& cur = node;
+      if (!cur.IsMap() || !cur[part]) return YAML::Node(YAML::NodeType::Undefined);
+      node.reset(cur[part]);
+      if (slash == std::string::npos) break;
+      start = slash + 1;
+    }
+    used_.insert(name);
+    return node;
+  }
+
+  YAML::Node root_;
+  std::string source_;
+  std::set<std::string> used_;
+};
+
+/** @brief Collects every leaf key path of a YAML map ("camera/width"). */
+inline void yamlLeafKeys(const YAML::Node& node, const std::string& prefix, std::set<std::string>& out) {
+  if (!node.IsMap()) {
+    out.insert(prefix);
+    return;
+  }
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    yamlLeafKeys(kv.second, prefix.empty() ? key : prefix + "/" + key, out);
+  }
+}
+
+/**
+ * @brief Loads and checks a config from a YAML map. Unknown keys are an error (a misspelt key must
+ * never be silently ignored), as are wrong types and out-of-range values.
+ */
+template <class Config>
+void readYamlParams(const YAML::Node& root, Config& config, const std::string& source) {
+  if (root && !root.IsNull() && !root.IsMap()) throw ParamError(source + ": expected a map of parameters");
+  YamlParamReader reader(root, source);
+  config.visit(reader);
+  std::set<std::string> keys;
+  if (root && root.IsMap()) yamlLeafKeys(root, "", keys);
+  for (const auto& k : keys) {
+    if (!reader.used().count(k)) throw ParamError(source + ": unknown parameter '" + k + "'");
+  }
+  checkParams(config);
+}
+
+/** @brief Loads a config from a YAML file (see readYamlParams). */
+template <class Config>
+void loadYamlParams(const std::string& path, Config& config) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ParamError("cannot read config '" + path + "': " + e.what());
+  }
+  readYamlParams(root, config, path);
+}
+
+}  // namespace yamabico_rl
