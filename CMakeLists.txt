@@ -24,9 +24,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 # Every message, service and reconfigure file in its folder is part of the package.
-file(GLOB YAMABICO_MSG_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
-file(GLOB YAMABICO_SRV_FILES RELATIVE ${PROJECT_SOURCE_DIR}/srv ${PROJECT_SOURCE_DIR}/srv/*.srv)
-file(GLOB YAMABICO_CFG_FILES ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
+file(GLOB YAMABICO_MSG_FILES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
+file(GLOB YAMABICO_SRV_FILES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/srv ${PROJECT_SOURCE_DIR}/srv/*.srv)
+file(GLOB YAMABICO_CFG_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
 add_message_files(FILES ${YAMABICO_MSG_FILES})
 add_service_files(FILES ${YAMABICO_SRV_FILES})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
@@ -44,13 +44,13 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 # One cmake/<area>.cmake per part of the package (core libraries, ROS wrappers, tools, tests).
 # Targets may refer to each other across parts: CMake resolves them once everything is read.
-file(GLOB YAMABICO_CMAKE_PARTS ${PROJECT_SOURCE_DIR}/cmake/*.cmake)
+file(GLOB YAMABICO_CMAKE_PARTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/*.cmake)
 list(SORT YAMABICO_CMAKE_PARTS)
 foreach(part ${YAMABICO_CMAKE_PARTS})
   include(${part})
 endforeach()
 
-install(DIRECTORY launch config urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(EXISTS ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml)
   install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 endif()

@@ -1,0 +1,28 @@
+#pragma once
+/**
+ * @file conversions.h
+ * @brief Conversions between core types and ROS messages, in one place, so that the core never
+ * sees a message type.
+ */
+#include <sensor_msgs/CameraInfo.h>
+#include <std_msgs/Header.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "yamabico_rl/Scenario.h"
+#include "yamabico_rl/sim/camera_model.h"
+#include "yamabico_rl/sim/sim_config.h"
+#include "yamabico_rl/sim/types.h"
+
+namespace yamabico_rl {
+
+Scenario toMsg(const sim::Scenario& s);
+/** @brief Throws std::invalid_argument on an unknown obstacle shape. */
+sim::Scenario fromMsg(const Scenario& m);
+
+/** @brief Pinhole camera info (no distortion) for the simulator's camera. */
+sensor_msgs::CameraInfo cameraInfo(const sim::CameraIntrinsics& k, const std_msgs::Header& header);
+
+/** @brief Markers of the field (floor, walls), the target and the obstacle, in the map frame. */
+visualization_msgs::MarkerArray worldMarkers(const sim::SimConfig& c, const sim::Scenario& s, const ros::Time& t);
+
+}  // namespace yamabico_rl

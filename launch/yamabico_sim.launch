@@ -1,0 +1,21 @@
+<!-- The simulator node alone: loads config/sim.yaml (the simulator) and config/sim_node.yaml (the node)
+     into its private namespace. Included by sim.launch and the rostests. -->
+<launch>
+  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml"/>
+  <arg name="seed" default="1"/>
+  <arg name="scenario" default=""/>
+  <arg name="lockstep" default="false"/>
+  <arg name="max_episodes" default="0"/>
+  <arg name="output" default="screen"/>
+  <arg name="respawn" default="false"/>
+
+  <node pkg="yamabico_rl" type="yamabico_sim" name="yamabico_sim" output="$(arg output)"
+        respawn="$(arg respawn)" required="$(eval not arg('respawn') and arg('max_episodes') != 0)">
+    <rosparam command="load" file="$(arg sim_config)"/>
+    <rosparam command="load" file="$(find yamabico_rl)/config/sim_node.yaml"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="scenario_file" value="$(arg scenario)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="max_episodes" value="$(arg max_episodes)"/>
+  </node>
+</launch>
