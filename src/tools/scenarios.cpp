@@ -1,0 +1,32 @@
+// yamabico_scenarios: writes N seeded random scenarios in the scenario file format.
+#include "cli.h"
+#include "yamabico_rl/sim/scenario.h"
+
+using namespace yamabico_rl;
+
+static const char* kUsage =
+    "usage: yamabico scenarios --count N --seed S --out FILE [--config SIM_YAML]\n"
+    "  random scenarios from the generator of the sim config (scenarios/* keys), in the scenario file format\n";
+
+int main(int argc, char** argv) {
+  return cli::run(kUsage, [&] {
+    const cli::Args args(argc, argv, {"count", "seed", "out", "config"});
+    if (!args.has("count") || !args.has("out")) throw cli::UsageError("--count and --out are required");
+    const long long count = args.integer("count", 0);
+    if (count < 1 || count > 10000000) throw cli::UsageError("--count must be in [1, 10000000]");
+    const long long seed = args.integer("seed", 1);
+    if (seed < 0) throw cli::UsageError("--seed must not be negative");
+    const sim::SimConfig config = cli::loadSimConfig(args);
+    sim::ScenarioGenerator gen(config, static_cast<uint64_t>(seed));
+    std::vector<sim::Scenario> v;
+    int between = 0;
+    for (long long i = 0; i < count; ++i) {
+      v.push_back(gen.next());
+      between += sim::obstacleBetween(v.back(), config);
+    }
+    sim::saveScenarios(args.str("out"), v);
+    nlohmann::json j{{"scenarios", count}, {"seed", seed}, {"obstacle_between", between}, {"out", args.str("out")}};
+    std::cout << j.dump() << "\n";
+    return 0;
+  });
+}
