@@ -46,7 +46,14 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 # Targets may refer to each other across parts: CMake resolves them once everything is read.
 file(GLOB YAMABICO_CMAKE_PARTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/*.cmake)
 list(SORT YAMABICO_CMAKE_PARTS)
+# -DYAMABICO_SKIP_PARTS="a;b" leaves parts out (for work on one part while another is broken).
+set(YAMABICO_SKIP_PARTS "" CACHE STRING "cmake/<part>.cmake files to leave out")
 foreach(part ${YAMABICO_CMAKE_PARTS})
+  get_filename_component(part_name ${part} NAME_WE)
+  if(part_name IN_LIST YAMABICO_SKIP_PARTS)
+    message(STATUS "yamabico_rl: leaving out part ${part_name}")
+    continue()
+  endif()
   include(${part})
 endforeach()
 

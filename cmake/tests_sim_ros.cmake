@@ -1,0 +1,11 @@
+# Integration tests of the simulator node (rostest).
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)
+  target_link_libraries(test_sim_node ${catkin_LIBRARIES})
+  add_dependencies(test_sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_sim)
+  add_rostest_gtest(test_lockstep test/ros/lockstep.test test/ros/test_lockstep.cpp)
+  target_link_libraries(test_lockstep ${catkin_LIBRARIES})
+  add_dependencies(test_lockstep ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_sim)
+  add_rostest(test/ros/sim_hz.test DEPENDENCIES yamabico_sim)
+endif()
