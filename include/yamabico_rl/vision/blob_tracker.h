@@ -1,0 +1,137 @@
+#pragma once
+/**
+ * @file blob_tracker.h
+ * @brief Finds the yellow target in a camera image: colour threshold, connected components, the
+ * largest blob above a minimum area. ROS-free (OpenCV only).
+ *
+ * Two implementations with the same output:
+ *  - BlobTracker, the fast one used by the node and the trainer. The colour test is an exact
+ *    equivalent of the HSV box computed from B, G, R (no colour conversion; runs of one colour, as
+ *    in flat-shaded renderings, are tested once). At full resolution (k = 1, the automatic choice up
+ *    to 319 px wide) it labels 8-connected runs of pixels, which gives exactly the result of the
+ *    plain pipeline. Above that it scans only one row in k (k = subsample) at full horizontal
+ *    resolution, labels the runs on those rows on a grid of k x k blocks, and refines the chosen blob
+ *    block by block from there: a block between two fully-inside row segments is counted whole, any
+ *    other block next to the blob is tested pixel by pixel, and the growth continues into a
+ *    neighbouring block wherever a pixel of the colour lies on the border (or corner) facing it,
+ *    which is what 8-connectivity needs. See docs/TRACKER.md for when this equals the
+ *    full-resolution result (in short: always on flat-coloured scenes, unless another blob of the
+ *    colour comes within k pixels of the target or the target is thinner than k rows).
+ *  - PlainHsvTracker, the reference: cv::cvtColor(HSV) + cv::inRange + cv::connectedComponentsWithStats
+ *    at full resolution; the benchmark and the tests compare the two.
+ *
+ * Size measure: the blob's height (its box height) divided by the image height. With the camera
+ * tilted down and the obstacle standing on the same floor, an occluder cuts the target from the side
+ * (whole columns), which shrinks its width and area but leaves its height; see docs/TRACKER.md.
+ */
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "yamabico_rl/vision/colour_threshold.h"
+#include "yamabico_rl/vision/tracker_config.h"
+#include "yamabico_rl/vision/vision_state.h"
+
+namespace yamabico_rl {
+namespace vision {
+
+/** @brief The target as found in one image (all zero when not visible). */
+struct Detection {
+  bool visible = false;      //!< a blob of the target's colour with at least min_area was found
+  int image_width = 0;       //!< [px]
+  int image_height = 0;      //!< [px]
+  double cx = 0.0;           //!< [px] centroid column: mean of the blob's pixel column indices
+  double cy = 0.0;           //!< [px] centroid row: mean of the blob's pixel row indices
+  cv::Rect bbox;             //!< [px] bounding box (x, y, width, height) of the blob's pixels
+  int area = 0;              //!< [px] number of pixels in the blob
+  double size_measure = 0.0; //!< [-] bbox.height / image_height: the quantity the size state is cut on
+  double cx_norm = 0.0;      //!< [-] (cx + 0.5) / image_width: 0 left edge, 1 right edge
+  double cy_norm = 0.0;      //!< [-] (cy + 0.5) / image_height: 0 top edge, 1 bottom edge
+  double area_norm = 0.0;    //!< [-] area / (image_width * image_height)
+  cv::Rect2d bbox_norm;      //!< [-] bbox divided by the image size (x, w by width; y, h by height)
+};
+
+/** @brief Fills the normalised fields and the size measure from the pixel ones. */
+void normaliseDetection(Detection& d);
+
+/** @brief Image checks shared by both trackers: CV_8UC3 and not empty, else std::invalid_argument. */
+void checkTrackerImage(const cv::Mat& image);
+
+/**
+ * @brief The fast tracker. Not thread-safe (it keeps scratch buffers); use one per thread.
+ */
+class BlobTracker {
+ public:
+  /** @brief Checks the config (throws yamabico_rl::ParamError naming the bad key). */
+  explicit BlobTracker(TrackerConfig config = TrackerConfig());
+
+  /** @brief Replaces the config (checked first; on error the old one stays). */
+  void setConfig(TrackerConfig config);
+  const TrackerConfig& config() const { return config_; }
+  const HsvThreshold& threshold() const { return threshold_; }
+
+  /**
+   * @brief Finds the target in a CV_8UC3 image.
+   * @throws std::invalid_argument for an empty image or one that is not CV_8UC3.
+   */
+  Detection detect(const cv::Mat& image, Encoding encoding);
+  /** @brief As above with the encoding by name; anything but "bgr8"/"rgb8" throws std::invalid_argument. */
+  Detection detect(const cv::Mat& image, const std::string& encoding) { return detect(image, parseEncoding(encoding)); }
+
+  /** @brief Grid step k of the coarse pass for an image size (config subsample, or automatic when 0). */
+  int subsampleFor(int width, int height) const;
+  /** @brief Smallest blob in pixels for an image size: max(1, round(min_area * width * height)). */
+  int minAreaPixels(int width, int height) const;
+
+ private:
+  struct Run {
+    int row;     // image row (k = 1) or grid row (k > 1)
+    int x0, x1;  // [x0, x1) in pixels (k = 1) or grid cells (k > 1)
+    int pixels;  // pixels of the colour the run stands for
+  };
+  struct Accum;
+  Detection detectFull(const cv::Mat& image, Encoding e);
+  Detection detectCoarse(const cv::Mat& image, Encoding e, int k);
+  /** Appends the runs of the colour on image row y (pixel units). */
+  void scanRow(const cv::Mat& image, Encoding e, int y, std::vector<Run>& out);
+  /** 8-connected labelling of runs sorted by row; fills parent_ with each run's root (smallest index). */
+  void labelRuns(const std::vector<Run>& runs);
+  /** Adds the block's pixels of the colour; returns which borders hold one (kTop, kBottom, ...). */
+  unsigned addBlockPixels(const cv::Mat& image, Encoding e, int x0, int y0, int x1, int y1, Accum& acc) const;
+  void growFrom(const cv::Mat& image, Encoding e, int k, int root, uint8_t mark, Accum& acc);
+
+  TrackerConfig config_;
+  HsvThreshold threshold_;
+  // Scratch buffers, reused from frame to frame.
+  std::vector<HsvThreshold::Span> spans_;
+  std::vector<Run> pixel_runs_;
+  std::vector<Run> cell_runs_;
+  std::vector<int> parent_;
+  std::vector<int> row_start_;    // index of the first run of each row in cell_runs_ / pixel_runs_
+  std::vector<uint8_t> any_;      // (gh + 2) x (gw + 2): the block's sampled row segment has the colour
+  std::vector<uint8_t> full_;     // (gh + 2) x (gw + 2): the whole segment has the colour
+  std::vector<uint8_t> visited_;  // gh x gw
+  std::vector<int> stack_;
+};
+
+/**
+ * @brief The plain reference pipeline: cvtColor(HSV) + inRange + connectedComponentsWithStats
+ * (8-connected) at full resolution, the largest component with at least min_area.
+ */
+class PlainHsvTracker {
+ public:
+  explicit PlainHsvTracker(TrackerConfig config = TrackerConfig());
+  void setConfig(TrackerConfig config);
+  const TrackerConfig& config() const { return config_; }
+  /** @throws std::invalid_argument as BlobTracker::detect. */
+  Detection detect(const cv::Mat& image, Encoding encoding);
+
+ private:
+  TrackerConfig config_;
+  cv::Mat hsv_, mask_, labels_, stats_, centroids_;
+};
+
+}  // namespace vision
+}  // namespace yamabico_rl
