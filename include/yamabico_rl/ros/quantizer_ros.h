@@ -1,0 +1,91 @@
+#pragma once
+/**
+ * @file quantizer_ros.h
+ * @brief Node `sonar_quantizer`: the ROS face of sonar::SonarQuantizer (Kohonen map far zone, 7-bit
+ * near zone; include/yamabico_rl/sonar/sonar_state.h).
+ *
+ * Subscribes `sonar` (yamabico_rl/SonarArray), publishes `sonar/state` (yamabico_rl/SonarState) with
+ * the header of the array it came from, one state per array. Health on /diagnostics: input rate,
+ * share of near-zone states, invalid and clamped readings, dropped arrays.
+ *
+ * Private parameters: map_file (required), expected_nodes, near_threshold, first_sonar,
+ * min_rate, max_rate (config/quantizer.yaml documents each). A missing or bad map stops the node at
+ * start-up with a message saying how to make one.
+ */
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
+#include <ros/ros.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "yamabico_rl/SonarArray.h"
+#include "yamabico_rl/SonarState.h"
+#include "yamabico_rl/sonar/sonar_state.h"
+
+namespace yamabico_rl {
+
+/** @brief Parameters of the node (the zone split's own are sonar::QuantizerConfig). */
+struct QuantizerRosConfig {
+  std::string map_file;        //!< Kohonen map file (yamabico_som train); required
+  int expected_nodes = 0;      //!< refuse a map with another node count (96 for the paper's 2464 states); 0 = any
+  double min_rate = 1.0;       //!< [Hz] input rate below this is a diagnostics warning
+  double max_rate = 1000.0;    //!< [Hz] input rate above this is a diagnostics warning
+  sonar::QuantizerConfig quantizer;
+
+  template <class V>
+  void visit(V& v) {
+    v("map_file", map_file, 0, 0, "Kohonen map file (make one with ./yamabico som train)");
+    v("expected_nodes", expected_nodes, 0, 1000000, "required node count of the map, 0 = any");
+    v("min_rate", min_rate, 0.0, 1e6, "[Hz] lowest healthy input rate");
+    v("max_rate", max_rate, 0.0, 1e6, "[Hz] highest healthy input rate");
+    quantizer.visit(v);
+  }
+};
+
+/** @brief The message of a quantized state; @p header is the input's. */
+SonarState toMsg(const sonar::SonarState& s, const std::array<double, sonar::kFrontSonars>& used,
+                 int state_count, const std_msgs::Header& header);
+
+/** @brief The 7 front readings [m] of an array, or false when it holds too few ranges. */
+bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sonar::kFrontSonars>& out);
+
+/** @brief How to make a map, appended to every map loading error. */
+std::string howToMakeAMap(const std::string& path);
+
+/** @brief The node: parameters, map, subscription, publication and diagnostics. */
+class QuantizerRos {
+ public:
+  /**
+   * @brief Reads the parameters and loads the map.
+   * @throws ParamError on a bad parameter, sonar::SomFileError (with howToMakeAMap) on a bad map.
+   */
+  QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv);
+
+  const sonar::SonarQuantizer& quantizer() const { return *quantizer_; }
+
+ private:
+  void onSonar(const SonarArray::ConstPtr& msg);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_, nh_priv_;
+  QuantizerRosConfig cfg_;
+  std::unique_ptr<sonar::SonarQuantizer> quantizer_;
+  ros::Subscriber sub_;
+  ros::Publisher pub_;
+  diagnostic_updater::Updater updater_;
+  double freq_min_ = 0.0, freq_max_ = 0.0;
+  std::unique_ptr<diagnostic_updater::FrequencyStatus> input_rate_;
+  ros::WallTimer diag_timer_;
+
+  // Counters: since start and since the last diagnostics report.
+  struct Counts {
+    std::uint64_t arrays = 0, near = 0, invalid_readings = 0, invalid_arrays = 0, clamped_readings = 0, dropped = 0,
+                  range_mismatch = 0;
+  };
+  Counts total_, window_;
+  float last_input_max_range_ = 0.0f;
+};
+
+}  // namespace yamabico_rl

@@ -1,0 +1,26 @@
+<?xml version="1.0"?>
+<!-- sonar_quantizer: the 7 front sonar ranges (topic sonar, yamabico_rl/SonarArray) to one of
+     nodes + 128 sonar states (topic sonar/state, yamabico_rl/SonarState): the Kohonen map's winner
+     in the far zone, a 7-bit occupied code in the near zone (paper section 4.2.2).
+     Parameters: config/quantizer.yaml; the map file is required (make one with
+     `./yamabico som train --data exploration.csv --out MAP`). -->
+<launch>
+  <arg name="map_file" doc="Kohonen map file written by yamabico som train"/>
+  <arg name="config" default="$(find yamabico_rl)/config/quantizer.yaml"/>
+  <arg name="nodelet" default="false" doc="run as a nodelet in the manager given by 'manager'"/>
+  <arg name="manager" default="yamabico_manager"/>
+
+  <group unless="$(arg nodelet)">
+    <node pkg="yamabico_rl" type="sonar_quantizer" name="sonar_quantizer" output="screen" required="true">
+      <rosparam command="load" file="$(arg config)"/>
+      <param name="map_file" value="$(arg map_file)"/>
+    </node>
+  </group>
+  <group if="$(arg nodelet)">
+    <node pkg="nodelet" type="nodelet" name="sonar_quantizer" output="screen"
+          args="load yamabico_rl/SonarQuantizerNodelet $(arg manager)">
+      <rosparam command="load" file="$(arg config)"/>
+      <param name="map_file" value="$(arg map_file)"/>
+    </node>
+  </group>
+</launch>
