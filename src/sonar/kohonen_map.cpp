@@ -242,6 +242,8 @@ void KohonenMap::initLinear(const SampleMatrix& samples) {
   }
 }
 
+const char* KohonenMap::instructionSet() { return kernels::isa(); }
+
 bool KohonenMap::operator==(const KohonenMap& o) const {
   return cols_ == o.cols_ && rows_ == o.rows_ && topology_ == o.topology_ && inputs_ == o.inputs_ &&
          max_range_ == o.max_range_ && weights() == o.weights();

@@ -104,6 +104,9 @@ class KohonenMap {
    */
   void initLinear(const SampleMatrix& samples);
 
+  /** @brief The instruction set of the winner search and update kernels ("avx2" or "sse2"; same results). */
+  static const char* instructionSet();
+
   /** @brief Bit-exact equality of shape, normalisation and weights. */
   bool operator==(const KohonenMap& o) const;
   bool operator!=(const KohonenMap& o) const { return !(*this == o); }
