@@ -51,4 +51,22 @@ void checkParams(Config& config, const std::string& prefix = "") {
   config.visit(checker);
 }
 
+/**
+ * @brief Adapts a visitor so that every name gets a prefix ("learning/" + name): lets one file hold
+ * several configs in sections.
+ */
+template <class V>
+class PrefixedVisitor {
+ public:
+  PrefixedVisitor(V& inner, std::string prefix) : inner_(inner), prefix_(std::move(prefix)) {}
+  template <class T>
+  void operator()(const std::string& name, T& value, double min, double max, const char* doc) {
+    inner_(prefix_ + name, value, min, max, doc);
+  }
+
+ private:
+  V& inner_;
+  std::string prefix_;
+};
+
 }  // namespace yamabico_rl

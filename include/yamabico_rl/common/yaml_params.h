@@ -54,6 +54,42 @@ class YamlParamReader {
   std::set<std::string> used_;
 };
 
+/** @brief Visitor that writes each field into a YAML map, nesting "a/b" names (the inverse of the reader). */
+class YamlParamWriter {
+ public:
+  explicit YamlParamWriter(YAML::Node root) : root_(root) {}
+  template <class T>
+  void operator()(const std::string& name, const T& value, double, double, const char*) {
+    YAML::Node node;
+    node.reset(root_);
+    std::string::size_type start = 0;
+    while (true) {
+      const auto slash = name.find('/', start);
+      const std::string part = name.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+      if (slash == std::string::npos) {
+        node[part] = value;
+        return;
+      }
+      if (!node[part]) node[part] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node child = node[part];
+      node.reset(child);
+      start = slash + 1;
+    }
+  }
+
+ private:
+  YAML::Node root_;
+};
+
+/** @brief The YAML map of a config (every field, nested by '/'). */
+template <class Config>
+YAML::Node configToYaml(Config& config) {
+  YAML::Node root(YAML::NodeType::Map);
+  YamlParamWriter writer(root);
+  config.visit(writer);
+  return root;
+}
+
 /** @brief Collects every leaf key path of a YAML map ("camera/width"). */
 inline void yamlLeafKeys(const YAML::Node& node, const std::string& prefix, std::set<std::string>& out) {
   if (!node.IsMap()) {
@@ -68,31 +104,32 @@ inline void yamlLeafKeys(const YAML::Node& node, const std::string& prefix, std:
 
 /**
  * @brief Loads and checks a config from a YAML map. Unknown keys are an error (a misspelt key must
- * never be silently ignored), as are wrong types and out-of-range values.
+ * never be silently ignored), as are wrong types and out-of-range values. `allow_unknown` is for a
+ * file that also holds keys of another reader (a node's file read by a tool for the core's part).
  */
 template <class Config>
-void readYamlParams(const YAML::Node& root, Config& config, const std::string& source) {
+void readYamlParams(const YAML::Node& root, Config& config, const std::string& source, bool allow_unknown = false) {
   if (root && !root.IsNull() && !root.IsMap()) throw ParamError(source + ": expected a map of parameters");
   YamlParamReader reader(root, source);
   config.visit(reader);
   std::set<std::string> keys;
   if (root && root.IsMap()) yamlLeafKeys(root, "", keys);
   for (const auto& k : keys) {
-    if (!reader.used().count(k)) throw ParamError(source + ": unknown parameter '" + k + "'");
+    if (!allow_unknown && !reader.used().count(k)) throw ParamError(source + ": unknown parameter '" + k + "'");
   }
   checkParams(config);
 }
 
 /** @brief Loads a config from a YAML file (see readYamlParams). */
 template <class Config>
-void loadYamlParams(const std::string& path, Config& config) {
+void loadYamlParams(const std::string& path, Config& config, bool allow_unknown = false) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     throw ParamError("cannot read config '" + path + "': " + e.what());
   }
-  readYamlParams(root, config, path);
+  readYamlParams(root, config, path, allow_unknown);
 }
 
 }  // namespace yamabico_rl

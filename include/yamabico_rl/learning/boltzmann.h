@@ -1,0 +1,49 @@
+#pragma once
+/**
+ * @file boltzmann.h
+ * @brief Boltzmann (softmax) action selection over Q values, numerically stable and seeded, and the
+ * temperature schedule.
+ *
+ * p(a) = exp((Q(s,a) - max_b Q(s,b)) / T) / sum_c exp((Q(s,c) - max_b Q(s,b)) / T). Subtracting the
+ * maximum keeps every exponent <= 0, so no overflow at any temperature; T -> 0 tends to greedy.
+ *
+ * Schedule: T(e) = max(t_min, t_start * t_decay^e) after e episodes. With `spread_scaled` the
+ * effective temperature in a state is T(e) * (max Q(s) - min Q(s)) + t_floor, so that the amount of
+ * exploration follows how much the values of that state differ (a state whose actions are all worth
+ * the same is explored uniformly whatever their scale).
+ */
+#include <random>
+
+namespace yamabico_rl {
+namespace learning {
+
+struct BoltzmannConfig {
+  double t_start = 0.5;        //!< temperature at episode 0
+  double t_decay = 0.999;      //!< multiplied in after each episode
+  double t_min = 0.005;        //!< lower bound of the schedule
+  bool spread_scaled = false;  //!< scale T by the spread of the state's Q values
+  double t_floor = 1e-4;       //!< added to the scaled temperature (spread_scaled only)
+
+  template <class V>
+  void visit(V& v) {
+    v("boltzmann/t_start", t_start, 1e-9, 1e9, "temperature at episode 0");
+    v("boltzmann/t_decay", t_decay, 0.0, 1.0, "per-episode decay factor");
+    v("boltzmann/t_min", t_min, 1e-9, 1e9, "lowest temperature");
+    v("boltzmann/spread_scaled", spread_scaled, 0, 1, "scale the temperature by the spread of Q(s)");
+    v("boltzmann/t_floor", t_floor, 0.0, 1e9, "added to the spread-scaled temperature");
+  }
+};
+
+/** @brief T(e) of the schedule. */
+double scheduledTemperature(const BoltzmannConfig& c, long long episodes);
+/** @brief The temperature used in a state whose values are q[0..n-1] (spread scaling applied). */
+double effectiveTemperature(const BoltzmannConfig& c, double scheduled, const double* q, int n);
+
+/** @brief Softmax probabilities of q[0..n-1] at temperature t > 0 into p[0..n-1]. */
+void boltzmannProbabilities(const double* q, int n, double t, double* p);
+
+/** @brief Draws an action from the softmax of q[0..n-1] at temperature t > 0. */
+int boltzmannSample(const double* q, int n, double t, std::mt19937_64& rng);
+
+}  // namespace learning
+}  // namespace yamabico_rl

@@ -1,0 +1,110 @@
+#pragma once
+/**
+ * @file episode.h
+ * @brief One episode of the task on the core objects, with a pluggable controller: the learner
+ * (Boltzmann or greedy over a Q table), or the hand-written baseline.
+ *
+ * A decision picks an action in the current combined state. With `repeat_until_change` (Asada's
+ * action repetition) the action is held, control period after control period, until the state
+ * changes, the episode ends or max_repeat periods passed; the decision then lasts k periods. The
+ * Q update of a decision is
+ *   Q(s,a) <- (1 - alpha) Q(s,a) + alpha (r + g max_a' Q(s',a')),  g = gamma^k (discount_per_period)
+ * or gamma (per decision); r = 1 on reaching the target, collision_reward on a collision, 0 otherwise.
+ * A success or a collision ends the episode in a terminal state (value 0); a timeout does not (the
+ * state it stopped in still has its value).
+ */
+#include <functional>
+#include <random>
+
+#include "yamabico_rl/learning/boltzmann.h"
+#include "yamabico_rl/learning/perception.h"
+#include "yamabico_rl/learning/q_table.h"
+#include "yamabico_rl/sim/scenario.h"
+#include "yamabico_rl/sim/world.h"
+
+namespace yamabico_rl {
+namespace learning {
+
+/** @brief The learning rule and the decision structure. */
+struct LearnConfig {
+  double alpha = 0.2;                 //!< learning rate
+  double gamma = 0.98;                //!< discount (per control period or per decision)
+  bool discount_per_period = true;    //!< discount gamma^k for a decision lasting k periods
+  bool repeat_until_change = true;    //!< hold an action until the state changes
+  int max_repeat = 20;                //!< most control periods one decision lasts
+  double collision_reward = 0.0;      //!< reward of a collision (the paper: 0)
+  BoltzmannConfig boltzmann;
+
+  template <class V>
+  void visit(V& v) {
+    v("alpha", alpha, 0.0, 1.0, "learning rate");
+    v("gamma", gamma, 0.0, 1.0, "discount factor");
+    v("discount_per_period", discount_per_period, 0, 1, "discount gamma^k for a k-period decision");
+    v("repeat_until_change", repeat_until_change, 0, 1, "hold an action until the state changes");
+    v("max_repeat", max_repeat, 1, 100000, "most control periods per decision");
+    v("collision_reward", collision_reward, -100.0, 100.0, "reward of a collision (paper: 0)");
+    boltzmann.visit(v);
+  }
+};
+
+/** @brief One decision, as the learner sees it. */
+struct Transition {
+  int state = 0;
+  int action = 0;
+  double reward = 0.0;
+  int next_state = 0;
+  bool terminal = false;
+  int periods = 1;  //!< control periods the decision lasted
+};
+
+/** @brief Picks actions. */
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /** @brief Start of an episode. */
+  virtual void reset() {}
+  /** @brief The action (0..8) in the observed state. */
+  virtual int act(const Observation& obs, std::mt19937_64& rng) = 0;
+};
+
+/** @brief Boltzmann sampling (temperature > 0) or greedy (temperature 0) over a Q table. */
+class QController : public Controller {
+ public:
+  QController(const QTable& q, const BoltzmannConfig& boltzmann, double temperature)
+      : q_(q), boltzmann_(boltzmann), temperature_(temperature) {}
+  void setTemperature(double t) { temperature_ = t; }
+  double temperature() const { return temperature_; }
+  int act(const Observation& obs, std::mt19937_64& rng) override;
+
+ private:
+  const QTable& q_;
+  BoltzmannConfig boltzmann_;
+  double temperature_;
+};
+
+struct EpisodeResult {
+  sim::Outcome outcome = sim::Outcome::None;
+  int steps = 0;             //!< control periods
+  int decisions = 0;
+  double path_length = 0.0;  //!< [m] travelled by the robot centre
+  double shortest = 0.0;     //!< [m] start-to-target distance less the target radius and half the robot length
+};
+
+/** @brief Discount of a decision of `periods` control periods. */
+double decisionDiscount(const LearnConfig& c, int periods);
+/** @brief Reward of a decision that ended with `outcome`. */
+double decisionReward(const LearnConfig& c, sim::Outcome outcome);
+
+/**
+ * @brief Runs one episode from `scenario` to its end. `on_transition`, when given, receives every
+ * decision's transition as it completes (the learner updates its table there).
+ */
+EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::Scenario& scenario,
+                         Controller& controller, std::mt19937_64& rng, const LearnConfig& learn,
+                         const std::function<void(const Transition&)>& on_transition = {});
+
+/** @brief A seed for stream `stream` of episode `episode` under base seed `seed` (splitmix64). */
+uint64_t episodeSeed(uint64_t seed, uint64_t episode, uint64_t stream);
+
+}  // namespace learning
+}  // namespace yamabico_rl

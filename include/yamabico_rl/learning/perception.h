@@ -1,0 +1,56 @@
+#pragma once
+/**
+ * @file perception.h
+ * @brief One observation of the robot, exactly as the node graph makes it: the camera image is
+ * rendered and tracked (vision::BlobTracker, vision::VisionState), the 7 front sonars are quantized
+ * (sonar::SonarQuantizer), and the two states are combined (learning::StateSpace). The trainer, the
+ * evaluator and the tools use it; the nodes run the same objects one per node.
+ */
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+#include "yamabico_rl/learning/state_space.h"
+#include "yamabico_rl/sim/world.h"
+#include "yamabico_rl/sonar/sonar_state.h"
+#include "yamabico_rl/vision/blob_tracker.h"
+#include "yamabico_rl/vision/vision_state.h"
+
+namespace yamabico_rl {
+namespace learning {
+
+struct Observation {
+  int vision = 0;               //!< vision state 0..10
+  int sonar = 0;                //!< sonar state 0..N+127
+  int state = 0;                //!< combined index
+  vision::Detection detection;  //!< the tracker's result
+  sonar::SonarState sonar_state;
+  std::vector<double> ranges;   //!< [m] all 12 sonar ranges
+};
+
+class Perception {
+ public:
+  Perception(const vision::TrackerConfig& tracker, const sonar::SonarQuantizer& quantizer);
+
+  const StateSpace& space() const { return space_; }
+  const sonar::SonarQuantizer& quantizer() const { return quantizer_; }
+
+  /** @brief Renders, tracks, reads and quantizes the sonars of `world` now. */
+  const Observation& observe(sim::World& world);
+  /** @brief The same from an image and the sonar ranges (the ROS path's inputs). */
+  const Observation& observe(const cv::Mat& bgr, const std::vector<double>& ranges);
+  /** @brief Start of an episode: forget on which side the target was last seen. */
+  void reset() { vision_state_.reset(); }
+  const Observation& last() const { return obs_; }
+
+ private:
+  vision::BlobTracker tracker_;
+  vision::VisionState vision_state_;
+  sonar::SonarQuantizer quantizer_;
+  StateSpace space_;
+  cv::Mat image_;
+  Observation obs_;
+};
+
+}  // namespace learning
+}  // namespace yamabico_rl

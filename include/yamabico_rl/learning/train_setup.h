@@ -1,0 +1,27 @@
+#pragma once
+/**
+ * @file train_setup.h
+ * @brief Reading the trainer's configuration from the package's config files, and writing it back
+ * as the config.yaml of a policy (sections sim, tracker, quantizer, som, train).
+ */
+#include <string>
+
+#include "yamabico_rl/learning/trainer.h"
+
+namespace yamabico_rl {
+namespace learning {
+
+/**
+ * @brief sim.yaml, tracker.yaml, quantizer.yaml (its node-only keys are skipped) and som.yaml from
+ * `config_dir`, and the trainer's own parameters from `train_yaml`; all checked.
+ */
+TrainSetup loadTrainSetup(const std::string& config_dir, const std::string& train_yaml);
+
+/** @brief The whole setup as YAML text, one section per config. */
+std::string trainSetupToYaml(TrainSetup setup);
+
+/** @brief Reads back the text trainSetupToYaml() wrote (a policy's config.yaml); throws ParamError. */
+TrainSetup trainSetupFromYaml(const std::string& text, const std::string& source);
+
+}  // namespace learning
+}  // namespace yamabico_rl

@@ -1,0 +1,134 @@
+#pragma once
+/**
+ * @file trainer.h
+ * @brief The paper's whole procedure in one process, on the core objects the nodes run:
+ * exploration -> Kohonen map -> Q-learning over random scenarios, until the success rate over a
+ * moving window of full-task trials exceeds the target (95 %), or a limit.
+ *
+ * Learning from Easy Missions (Asada et al.): episodes start near the target, facing it; when the
+ * success rate over the last lem_window episodes of a level exceeds lem_advance_rate, the start moves
+ * lem_distance_step farther and the heading spread widens, until the level reaches the full task
+ * (the random scenario generator: any start, any heading). Only full-task episodes count for the stop
+ * rule and for the reported success rate.
+ *
+ * Workers: with workers = 1 every decision updates the table at once (exactly what the policy node
+ * does in learn mode). With W > 1, W episodes run in parallel on a frozen table, their transitions
+ * are applied afterwards in episode order; deterministic for a given seed and W. Every episode's
+ * scenario and action sampling come from random streams seeded by (seed, episode index), so results
+ * do not depend on thread timing.
+ */
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "yamabico_rl/learning/episode.h"
+#include "yamabico_rl/learning/q_table.h"
+#include "yamabico_rl/sim/sim_config.h"
+#include "yamabico_rl/sonar/som_config.h"
+#include "yamabico_rl/sonar/sonar_state.h"
+#include "yamabico_rl/vision/tracker_config.h"
+
+namespace yamabico_rl {
+namespace learning {
+
+struct TrainConfig {
+  int seed = 1;                       //!< seeds everything of a run
+  int workers = 1;                    //!< parallel episode workers (see the file comment)
+  long long exploration_steps = 60000;//!< random-exploration control periods for the Kohonen map
+  long long max_episodes = 200000;    //!< stop here at the latest
+  double max_seconds = 600.0;         //!< [s] stop here at the latest (wall time)
+  int window = 100;                   //!< full-task trials in the moving success window
+  double target_success = 0.95;       //!< stop when the window's success rate exceeds this
+  bool lem = true;                    //!< Learning from Easy Missions
+  double lem_start_distance = 0.55;   //!< [m] centre-to-centre start distance of the first level
+  double lem_distance_step = 0.25;    //!< [m] added per level
+  double lem_advance_rate = 0.8;      //!< success rate over lem_window that advances a level
+  int lem_window = 40;                //!< episodes per level window
+  double lem_start_heading_deg = 20;  //!< [deg] heading spread at the first level (grows to 180 at the full task)
+  double progress_interval = 1.0;     //!< [s] between progress lines on stderr
+  LearnConfig learn;
+
+  template <class V>
+  void visit(V& v) {
+    v("seed", seed, 0, 2147483647, "random seed of the run");
+    v("workers", workers, 1, 64, "parallel episode workers");
+    v("exploration_steps", exploration_steps, 100, 1e9, "exploration control periods for the SOM");
+    v("max_episodes", max_episodes, 1, 1e12, "episode limit");
+    v("max_seconds", max_seconds, 0.1, 1e7, "[s] wall-time limit");
+    v("window", window, 1, 1000000, "full-task trials in the success window");
+    v("target_success", target_success, 0.0, 1.0, "stop above this success rate");
+    v("lem/enabled", lem, 0, 1, "learning from easy missions");
+    v("lem/start_distance", lem_start_distance, 0.0, 100.0, "[m] first level's start distance");
+    v("lem/distance_step", lem_distance_step, 0.01, 100.0, "[m] distance added per level");
+    v("lem/advance_rate", lem_advance_rate, 0.0, 1.0, "success rate that advances a level");
+    v("lem/window", lem_window, 1, 1000000, "episodes per level window");
+    v("lem/start_heading_deg", lem_start_heading_deg, 0.0, 180.0, "[deg] first level's heading spread");
+    v("progress_interval", progress_interval, 0.0, 1e6, "[s] between progress lines");
+    PrefixedVisitor<V> lv(v, "learning/");
+    learn.visit(lv);
+  }
+};
+
+/** @brief Everything the trainer runs on: the simulator, the perception and the learning configs. */
+struct TrainSetup {
+  sim::SimConfig sim;
+  vision::TrackerConfig tracker;
+  sonar::QuantizerConfig quantizer;
+  sonar::SomConfig som;
+  TrainConfig train;
+};
+
+/** @brief One row of learning_curve.csv. */
+struct CurvePoint {
+  long long episode = 0;
+  bool full_task = false;
+  double start_distance = 0.0;  //!< [m] (the full task: the drawn distance)
+  int outcome = 0;              //!< sim::Outcome
+  int steps = 0;
+  int decisions = 0;
+  double temperature = 0.0;
+  double window_success = 0.0;  //!< full-task success rate over the window so far
+  double wall_s = 0.0;
+};
+
+struct TrainSummary {
+  long long episodes = 0;
+  long long full_task_episodes = 0;
+  long long steps = 0;           //!< control periods of Q-learning (exploration excluded)
+  long long exploration_steps = 0;
+  double wall_s = 0.0;           //!< whole run
+  double exploration_s = 0.0, som_s = 0.0, learning_s = 0.0;
+  double success_rate = 0.0;     //!< over the last window of full-task trials
+  bool reached = false;          //!< the target success rate was exceeded
+  double som_quantization_error = 0.0, som_topographic_error = 0.0;
+  double steps_per_s = 0.0;      //!< learning control periods per second
+};
+
+/** @brief The result of a run: the table, the map it was learned with, the curve and the summary. */
+struct TrainResult {
+  sonar::KohonenMap map;
+  QTable q;
+  std::vector<CurvePoint> curve;
+  TrainSummary summary;
+};
+
+/** @brief Random exploration for the map: far-zone front readings (normalised rows). */
+sonar::SampleMatrix exploreFarZone(const sim::SimConfig& sim, const sonar::QuantizerConfig& quantizer,
+                                   const sonar::KohonenMap& shape, long long steps, uint64_t seed, long long* near = nullptr);
+
+/**
+ * @brief Runs the whole procedure. `progress`, when given, receives a progress line about every
+ * progress_interval seconds; `stop` is polled between episodes (a signal handler can set it).
+ */
+TrainResult train(const TrainSetup& setup, const std::function<void(const std::string&)>& progress = {},
+                  const volatile bool* stop = nullptr);
+
+/**
+ * @brief Q-learning alone on a given map, starting from `q` (all zero for a fresh run).
+ */
+void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std::vector<CurvePoint>& curve,
+           TrainSummary& summary, const std::function<void(const std::string&)>& progress = {},
+           const volatile bool* stop = nullptr);
+
+}  // namespace learning
+}  // namespace yamabico_rl

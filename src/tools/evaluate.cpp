@@ -1,0 +1,73 @@
+// yamabico_evaluate: runs a controller, without learning, on every scenario of a file.
+#include "cli.h"
+#include "yamabico_rl/learning/baseline.h"
+#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/train_setup.h"
+#include "yamabico_rl/sim/scenario.h"
+
+using namespace yamabico_rl;
+
+static const char* kUsage =
+    "usage: yamabico evaluate --scenarios FILE [--policy DIR] [--controller learned|baseline]\n"
+    "                         [--temperature T] [--seed S] [--verbose]\n"
+    "  learned (default): the policy's table, greedy (T = 0, the default) or Boltzmann sampling at T;\n"
+    "  the simulator and perception are configured as the policy was trained.\n"
+    "  baseline: the hand-written controller (learning/baseline.h) under the package's configs.\n";
+
+int main(int argc, char** argv) {
+  return cli::run(kUsage, [&] {
+    const cli::Args args(argc, argv, {"scenarios", "policy", "controller", "temperature", "seed", "config-dir"}, {"verbose"});
+    if (!args.has("scenarios")) throw cli::UsageError("--scenarios FILE is required");
+    const std::string kind = args.str("controller", "learned");
+    if (kind != "learned" && kind != "baseline") throw cli::UsageError("--controller is learned or baseline");
+    const double temperature = args.number("temperature", 0.0);
+    if (temperature < 0) throw cli::UsageError("--temperature must not be negative");
+    const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
+    const std::string policy_dir = args.str("policy", kind == "learned" ? cli::shareDir() + "/config/policies/default" : "");
+
+    learning::TrainSetup setup = learning::loadTrainSetup(config_dir, config_dir + "/train.yaml");
+    learning::Policy policy;
+    bool have_policy = false;
+    if (!policy_dir.empty()) {
+      policy = learning::loadPolicy(policy_dir, {vision::kNumVisionStates, 0});
+      if (!policy.config_yaml.empty()) setup = learning::trainSetupFromYaml(policy.config_yaml, policy_dir + "/config.yaml");
+      have_policy = true;
+    }
+    const sonar::KohonenMap map = have_policy ? policy.map : sonar::KohonenMap(setup.som.grid);
+    learning::Perception perception(setup.tracker, sonar::SonarQuantizer(map, setup.quantizer));
+    const auto scenarios = sim::loadScenarios(args.str("scenarios"), setup.sim);
+    sim::World world(setup.sim);
+
+    learning::LearnConfig decision = setup.train.learn;  // the decision structure the policy was trained with
+    std::unique_ptr<learning::Controller> controller;
+    if (kind == "learned") {
+      controller = std::make_unique<learning::QController>(policy.q, setup.train.learn.boltzmann, temperature);
+    } else {
+      controller = std::make_unique<learning::BaselineController>(learning::BaselineConfig(), setup.quantizer.first_sonar);
+      decision.repeat_until_change = false;
+    }
+    const uint64_t seed = static_cast<uint64_t>(args.integer("seed", 1));
+    long long success = 0, collision = 0, timeout = 0;
+    double steps = 0, ratio = 0;
+    for (size_t i = 0; i < scenarios.size(); ++i) {
+      std::mt19937_64 rng(learning::episodeSeed(seed, i, 2));
+      const learning::EpisodeResult r = learning::runEpisode(world, perception, scenarios[i], *controller, rng, decision);
+      success += r.outcome == sim::Outcome::Success;
+      collision += r.outcome == sim::Outcome::Collision;
+      timeout += r.outcome == sim::Outcome::Timeout;
+      steps += r.steps;
+      ratio += r.path_length / r.shortest;
+      if (args.has("verbose")) {
+        std::cout << nlohmann::json{{"scenario", i}, {"outcome", sim::outcomeName(r.outcome)}, {"steps", r.steps},
+                                    {"decisions", r.decisions}, {"path_ratio", r.path_length / r.shortest}}.dump() << "\n";
+      }
+    }
+    const double n = static_cast<double>(scenarios.size());
+    nlohmann::json j{{"scenarios", scenarios.size()}, {"controller", kind}, {"temperature", temperature},
+                     {"success_rate", success / n}, {"collision_rate", collision / n}, {"timeout_rate", timeout / n},
+                     {"mean_steps", steps / n}, {"mean_path_ratio", ratio / n}};
+    if (have_policy) j["policy"] = policy_dir;
+    std::cout << j.dump() << "\n";
+    return 0;
+  });
+}

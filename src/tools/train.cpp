@@ -1,0 +1,80 @@
+// yamabico_train: the paper's whole procedure in one process (learning::train): exploration ->
+// Kohonen map -> Q-learning, until the success rate exceeds the target. Writes a policy directory.
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "yamabico_rl/common/atomic_file.h"
+#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/train_setup.h"
+#include "yamabico_rl/learning/trainer.h"
+
+using namespace yamabico_rl;
+
+static const char* kUsage =
+    "usage: yamabico train [--seed S] [--out DIR] [--config TRAIN_YAML] [--workers W] [--max-seconds S]\n"
+    "                      [--max-episodes N] [--config-dir DIR]\n"
+    "  --out DIR         policy directory to write (default: policy)\n"
+    "  --config FILE     trainer parameters (default: config/train.yaml)\n"
+    "  --config-dir DIR  where sim.yaml, tracker.yaml, quantizer.yaml, som.yaml are read (default: the package's)\n";
+
+static volatile bool g_stop = false;
+static void onSignal(int) { g_stop = true; }
+
+int main(int argc, char** argv) {
+  return cli::run(kUsage, [&] {
+    const cli::Args args(argc, argv, {"seed", "out", "config", "workers", "max-seconds", "max-episodes", "config-dir"});
+    const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
+    learning::TrainSetup setup = learning::loadTrainSetup(config_dir, args.str("config", config_dir + "/train.yaml"));
+    if (args.has("seed")) setup.train.seed = static_cast<int>(args.integer("seed", 1));
+    if (args.has("workers")) setup.train.workers = static_cast<int>(args.integer("workers", 1));
+    if (args.has("max-seconds")) setup.train.max_seconds = args.number("max-seconds", 600);
+    if (args.has("max-episodes")) setup.train.max_episodes = args.integer("max-episodes", 1);
+    checkParams(setup.train);
+    const std::string out = args.str("out", "policy");
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+
+    const learning::TrainResult r =
+        learning::train(setup, [](const std::string& line) { std::cerr << line << std::endl; }, &g_stop);
+    const learning::TrainSummary& s = r.summary;
+    nlohmann::json summary{{"episodes", s.episodes},
+                           {"full_task_episodes", s.full_task_episodes},
+                           {"steps", s.steps},
+                           {"exploration_steps", s.exploration_steps},
+                           {"wall_s", s.wall_s},
+                           {"exploration_s", s.exploration_s},
+                           {"som_s", s.som_s},
+                           {"learning_s", s.learning_s},
+                           {"steps_per_s", s.steps_per_s},
+                           {"success_rate", s.success_rate},
+                           {"reached_target", s.reached},
+                           {"som_quantization_error", s.som_quantization_error},
+                           {"som_topographic_error", s.som_topographic_error},
+                           {"seed", setup.train.seed},
+                           {"workers", setup.train.workers}};
+    learning::savePolicy(out, r.q, r.map, vision::kNumVisionStates, learning::trainSetupToYaml(setup), summary.dump(2) + "\n");
+    std::ostringstream csv;
+    csv << "episode,full_task,start_distance,outcome,steps,decisions,temperature,window_success,wall_s\n";
+    for (const auto& p : r.curve) {
+      csv << p.episode << "," << p.full_task << "," << std::setprecision(4) << p.start_distance << "," << p.outcome
+          << "," << p.steps << "," << p.decisions << "," << p.temperature << "," << p.window_success << ","
+          << std::setprecision(6) << p.wall_s << "\n";
+    }
+    writeFileAtomically(out + "/learning_curve.csv", csv.str());
+    const std::string plot = cli::shareDir() + "/../../lib/yamabico_rl/yamabico_plot";
+    struct stat st;
+    if (stat(plot.c_str(), &st) == 0) {
+      const std::string cmd = "'" + plot + "' '" + out + "/learning_curve.csv' --out '" + out + "/learning_curve.png' >/dev/null";
+      if (std::system(cmd.c_str()) != 0) std::cerr << "train: could not draw learning_curve.png\n";
+    }
+    nlohmann::json last{{"episodes", s.episodes}, {"steps", s.steps}, {"wall_s", s.wall_s},
+                        {"success_rate", s.success_rate}, {"reached_target", s.reached}, {"policy", out}};
+    std::cout << last.dump() << "\n";
+    return s.reached ? 0 : 3;
+  });
+}

@@ -1,0 +1,194 @@
+// Q-learning core: state space, update rule, greedy, Boltzmann, policy files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sys/stat.h>
+
+#include "yamabico_rl/learning/boltzmann.h"
+#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/q_table.h"
+#include "yamabico_rl/learning/state_space.h"
+#include "yamabico_rl/sonar/som_file.h"
+
+using namespace yamabico_rl;
+using namespace yamabico_rl::learning;
+
+TEST(StateSpace, PaperSizeAndRoundTrips) {
+  StateSpace sp(11, 224);
+  EXPECT_EQ(sp.size(), 2464);
+  for (int s = 0; s < sp.size(); ++s) {
+    int v, so;
+    sp.split(s, v, so);
+    EXPECT_EQ(sp.index(v, so), s);
+  }
+  EXPECT_EQ(sp.index(10, 223), 2463);
+  EXPECT_THROW(sp.index(11, 0), std::out_of_range);
+  EXPECT_THROW(sp.index(0, 224), std::out_of_range);
+  int v, so;
+  EXPECT_THROW(sp.split(2464, v, so), std::out_of_range);
+}
+
+TEST(Actions, NineWheelLevelPairsRoundTrip) {
+  for (int a = 0; a < kNumActions; ++a) EXPECT_EQ(actionIndex(actionLevels(a)), a);
+  EXPECT_EQ(actionIndex({1, 1}), 8);
+  EXPECT_STREQ(actionName(8), "Fw/Fw");
+  EXPECT_STREQ(actionName(0), "Bw/Bw");
+  EXPECT_STREQ(actionName(5), "St/Fw");
+  EXPECT_THROW(actionLevels(9), std::out_of_range);
+  EXPECT_THROW(actionIndex({2, 0}), std::invalid_argument);
+}
+
+TEST(QTable, UpdateRuleOnHandComputedExamples) {
+  QTable q(3, 9);
+  q.set(1, 4, 0.5);
+  q.set(1, 2, 0.8);  // max Q(s'=1) = 0.8
+  // Q(0,3) = (1 - 0.1) * 0 + 0.1 * (0 + 0.9 * 0.8) = 0.072
+  EXPECT_NEAR(q.update(0, 3, 0.0, 1, false, 0.1, 0.9), 0.072, 1e-12);
+  // again: 0.9 * 0.072 + 0.1 * 0.72 = 0.1368
+  EXPECT_NEAR(q.update(0, 3, 0.0, 1, false, 0.1, 0.9), 0.1368, 1e-12);
+  // terminal: the next state's value is not used; reward 1, alpha 0.5: 0.5 * 0.5 + 0.5 * 1 = 0.75
+  EXPECT_NEAR(q.update(1, 4, 1.0, 1, true, 0.5, 0.9), 0.75, 1e-12);
+  // alpha 1 replaces the value
+  EXPECT_NEAR(q.update(2, 0, 0.0, 1, false, 1.0, 0.5), 0.5 * 0.8, 1e-12);
+  EXPECT_EQ(q.touched(), 4);
+}
+
+TEST(QTable, GreedyPicksTheMaximumAndBreaksTiesUniformly) {
+  QTable q(2, 9);
+  q.set(0, 6, 0.3);
+  EXPECT_EQ(q.greedy(0), 6);
+  std::mt19937_64 rng(3);
+  EXPECT_EQ(q.greedy(0, &rng), 6);
+  EXPECT_EQ(q.greedy(1), 0);  // all equal: lowest index without an rng
+  int counts[9] = {0};
+  for (int i = 0; i < 9000; ++i) ++counts[q.greedy(1, &rng)];
+  for (int c : counts) EXPECT_NEAR(c, 1000, 150);
+}
+
+TEST(Boltzmann, ProbabilitiesAreTheSoftmaxAndStableAtExtremes) {
+  const double q[3] = {1.0, 2.0, 3.0};
+  double p[3];
+  boltzmannProbabilities(q, 3, 1.0, p);
+  const double z = std::exp(1.0) + std::exp(2.0) + std::exp(3.0);
+  EXPECT_NEAR(p[0], std::exp(1.0) / z, 1e-12);
+  EXPECT_NEAR(p[2], std::exp(3.0) / z, 1e-12);
+  // Huge values and tiny temperatures: no overflow, no NaN; tends to greedy.
+  const double big[3] = {1e300, 1e300 - 1e290, -1e300};
+  boltzmannProbabilities(big, 3, 1e-300, p);
+  EXPECT_DOUBLE_EQ(p[0], 1.0);
+  EXPECT_DOUBLE_EQ(p[2], 0.0);
+  boltzmannProbabilities(q, 3, 1e6, p);  // very hot: uniform
+  EXPECT_NEAR(p[0], 1.0 / 3, 1e-5);
+}
+
+TEST(Boltzmann, SampleFrequenciesMatchTheSoftmax) {
+  const double q[9] = {0.1, 0.5, 0.2, 0.0, 0.9, 0.3, 0.3, 0.7, 0.05};
+  const double t = 0.2;
+  double p[9];
+  boltzmannProbabilities(q, 9, t, p);
+  std::mt19937_64 rng(42);
+  const int n = 200000;
+  int counts[9] = {0};
+  for (int i = 0; i < n; ++i) ++counts[boltzmannSample(q, 9, t, rng)];
+  for (int a = 0; a < 9; ++a) {
+    const double sd = std::sqrt(n * p[a] * (1 - p[a]));
+    EXPECT_NEAR(counts[a], n * p[a], 5 * sd + 1) << "action " << a;  // 5 sigma
+  }
+  std::mt19937_64 a(7), b(7);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(boltzmannSample(q, 9, t, a), boltzmannSample(q, 9, t, b));
+}
+
+TEST(Boltzmann, ScheduleAndSpreadScaling) {
+  BoltzmannConfig c;
+  c.t_start = 1.0;
+  c.t_decay = 0.5;
+  c.t_min = 0.1;
+  EXPECT_DOUBLE_EQ(scheduledTemperature(c, 0), 1.0);
+  EXPECT_DOUBLE_EQ(scheduledTemperature(c, 2), 0.25);
+  EXPECT_DOUBLE_EQ(scheduledTemperature(c, 50), 0.1);
+  const double q[3] = {0.2, 0.6, 0.4};
+  EXPECT_DOUBLE_EQ(effectiveTemperature(c, 0.5, q, 3), 0.5);
+  c.spread_scaled = true;
+  c.t_floor = 0.01;
+  EXPECT_NEAR(effectiveTemperature(c, 0.5, q, 3), 0.5 * 0.4 + 0.01, 1e-12);
+}
+
+namespace {
+std::string tempDir() {
+  char name[] = "/tmp/yamabico_policy_XXXXXX";
+  return mkdtemp(name);
+}
+sonar::KohonenMap smallMap() {
+  sonar::KohonenMap m(4, 2, sonar::Topology::kRectangular, 7, 2.5);
+  Eigen::MatrixXd w = Eigen::MatrixXd::Random(8, 7).cwiseAbs();
+  m.setWeights(w);
+  return m;
+}
+}  // namespace
+
+TEST(Policy, SaveLoadRoundTripsExactly) {
+  const std::string dir = tempDir();
+  const sonar::KohonenMap map = smallMap();
+  QTable q(11 * (8 + 128), 9);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (double& v : q.values()) v = u(rng) / 3.0;
+  savePolicy(dir, q, map, 11, "train: {}\n", "{}\n");
+  const Policy p = loadPolicy(dir, {11, 8 + 128});
+  EXPECT_TRUE(p.q == q);
+  EXPECT_EQ(p.map.nodeCount(), 8);
+  EXPECT_EQ(p.map.weights(), map.weights());
+  EXPECT_EQ(p.config_yaml, "train: {}\n");
+  // Saving again with another map leaves exactly one map file, the one the table names.
+  savePolicy(dir, q, smallMap(), 11, "", "");
+  EXPECT_NO_THROW(loadPolicy(dir));
+}
+
+TEST(Policy, MismatchedOrCorruptPoliciesAreRefused) {
+  const std::string dir = tempDir();
+  QTable q(11 * 136, 9);
+  savePolicy(dir, q, smallMap(), 11, "", "");
+  auto refused = [&](const std::string& what) {
+    try {
+      loadPolicy(dir, {11, 136});
+      ADD_FAILURE() << "accepted";
+    } catch (const PolicyError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  try {
+    loadPolicy(dir, {11, 224});
+    ADD_FAILURE() << "accepted a policy of another state space";
+  } catch (const PolicyError& e) {
+    EXPECT_NE(std::string(e.what()).find("136 sonar states"), std::string::npos) << e.what();
+  }
+  std::string text;
+  {
+    std::ifstream f(dir + "/q_table.txt");
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  std::ofstream(dir + "/q_table.txt") << text.substr(0, text.size() / 2);
+  refused("truncated");
+  std::string bad = text;
+  bad.replace(bad.find("values\n") + 7, 1, "nan");
+  std::ofstream(dir + "/q_table.txt") << bad;
+  refused("non-finite");
+  std::ofstream(dir + "/q_table.txt") << "hello\n";
+  refused("not a yamabico Q table");
+  std::ofstream(dir + "/q_table.txt") << text;
+  EXPECT_NO_THROW(loadPolicy(dir, {11, 136}));
+  const std::string map_name = text.substr(text.find("map ") + 4, text.find(".map") + 4 - text.find("map ") - 4);
+  {
+    std::ofstream f(dir + "/" + map_name, std::ios::app);
+    f << "# tampered\n";
+  }
+  refused("does not match its hash");
+  try {
+    loadPolicy("/nonexistent/policy");
+    ADD_FAILURE();
+  } catch (const PolicyError& e) {
+    EXPECT_NE(std::string(e.what()).find("./yamabico train"), std::string::npos) << e.what();
+  }
+}
