@@ -67,12 +67,6 @@ EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::S
   return res;
 }
 
-uint64_t episodeSeed(uint64_t seed, uint64_t episode, uint64_t stream) {
-  uint64_t z = seed * 0x9E3779B97F4A7C15ULL + episode * 0xBF58476D1CE4E5B9ULL + stream * 0x94D049BB133111EBULL + 1;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
 
 }  // namespace learning
 }  // namespace yamabico_rl

@@ -74,8 +74,8 @@ sonar::SampleMatrix exploreFarZone(const sim::SimConfig& sim_config, const sonar
   sim::SimConfig c = sim_config;
   c.seed = static_cast<int64_t>(seed);
   sim::World world(c);
-  sim::ScenarioGenerator scenarios(c, episodeSeed(seed, 0, 10));
-  sim::RandomExplorer explorer(sim::ExplorerConfig(), episodeSeed(seed, 0, 11));
+  sim::ScenarioGenerator scenarios(c, streamSeed(seed, 0, kStreamExplorationScenarios));
+  sim::RandomExplorer explorer(sim::ExplorerConfig(), streamSeed(seed, 0, kStreamExplorationCommands));
   world.reset(scenarios.next());
   std::vector<double> ranges;
   sonar::SampleMatrix far(steps, sonar::kFrontSonars);
@@ -119,7 +119,7 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
   long long episode = 0;
   long long steps = 0;
   auto runOne = [&](Worker& w, long long ep, const sim::Scenario& sc, double temperature, bool online) {
-    std::mt19937_64 rng(episodeSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), 1));
+    std::mt19937_64 rng(streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), kStreamActions));
     QController controller(q, t.learn.boltzmann, temperature);
     w.transitions.clear();
     w.result = runEpisode(w.world, w.perception, sc, controller, rng, t.learn, [&](const Transition& tr) {
@@ -139,7 +139,7 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
     std::vector<sim::Scenario> scenarios;
     std::vector<double> distances;
     for (int i = 0; i < batch; ++i) {
-      sim::ScenarioGenerator gen(setup.sim, episodeSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(episode + i), 0));
+      sim::ScenarioGenerator gen(setup.sim, streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(episode + i), kStreamScenario));
       scenarios.push_back(curriculum.scenario(gen));
       const sim::Scenario& s = scenarios.back();
       distances.push_back(std::hypot(s.target_x - s.robot.x, s.target_y - s.robot.y));

@@ -11,6 +11,7 @@
 
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/SonarArray.h"
+#include "yamabico_rl/common/seeds.h"
 #include "yamabico_rl/ros/conversions.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/ros_params.h"
@@ -53,7 +54,6 @@ SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv
   ros_params::load(nh_priv_, all);
   sim_cfg_.check();
   world_ = std::make_unique<sim::World>(sim_cfg_);
-  generator_ = std::make_unique<sim::ScenarioGenerator>(sim_cfg_, static_cast<uint64_t>(sim_cfg_.seed));
   if (!cfg_.scenario_file.empty()) {
     scenarios_ = sim::loadScenarios(cfg_.scenario_file, sim_cfg_);
     ROS_INFO("yamabico_sim: %zu scenarios from %s", scenarios_.size(), cfg_.scenario_file.c_str());
@@ -110,7 +110,10 @@ void SimRos::publishClock() {
 }
 
 sim::Scenario SimRos::nextScenario() {
-  if (scenarios_.empty()) return generator_->next();
+  // Random scenario of episode e: drawn from its own stream, as the in-process trainer draws it.
+  if (scenarios_.empty()) {
+    return sim::ScenarioGenerator(sim_cfg_, streamSeed(static_cast<uint64_t>(sim_cfg_.seed), episode_, kStreamScenario)).next();
+  }
   const sim::Scenario s = scenarios_[next_scenario_];
   next_scenario_ = (next_scenario_ + 1) % scenarios_.size();
   return s;
@@ -291,7 +294,7 @@ bool SimRos::onResetRandom(ResetRandom::Request& req, ResetRandom::Response& res
   if (world_->outcome() == sim::Outcome::None) endEpisode(sim::Outcome::Reset);
   sim::Scenario s;
   if (req.seed >= 0) s = sim::ScenarioGenerator(sim_cfg_, static_cast<uint64_t>(req.seed)).next();
-  else s = generator_->next();
+  else s = nextScenario();
   startEpisode(s);
   res.scenario = toMsg(s);
   publishSensors(stamp());

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     long long success = 0, collision = 0, timeout = 0;
     double steps = 0, ratio = 0;
     for (size_t i = 0; i < scenarios.size(); ++i) {
-      std::mt19937_64 rng(learning::episodeSeed(seed, i, 2));
+      std::mt19937_64 rng(streamSeed(seed, i, kStreamEvaluation));
       const learning::EpisodeResult r = learning::runEpisode(world, perception, scenarios[i], *controller, rng, decision);
       success += r.outcome == sim::Outcome::Success;
       collision += r.outcome == sim::Outcome::Collision;

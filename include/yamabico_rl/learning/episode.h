@@ -16,6 +16,7 @@
 #include <functional>
 #include <random>
 
+#include "yamabico_rl/common/seeds.h"
 #include "yamabico_rl/learning/boltzmann.h"
 #include "yamabico_rl/learning/perception.h"
 #include "yamabico_rl/learning/q_table.h"
@@ -103,8 +104,6 @@ EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::S
                          Controller& controller, std::mt19937_64& rng, const LearnConfig& learn,
                          const std::function<void(const Transition&)>& on_transition = {});
 
-/** @brief A seed for stream `stream` of episode `episode` under base seed `seed` (splitmix64). */
-uint64_t episodeSeed(uint64_t seed, uint64_t episode, uint64_t stream);
 
 }  // namespace learning
 }  // namespace yamabico_rl

@@ -84,7 +84,6 @@ class SimRos {
   SimRosConfig cfg_;
   sim::SimConfig sim_cfg_;
   std::unique_ptr<sim::World> world_;
-  std::unique_ptr<sim::ScenarioGenerator> generator_;
   std::vector<sim::Scenario> scenarios_;
   size_t next_scenario_ = 0;
 
