@@ -22,6 +22,9 @@ min_area: 0.0005     # [-] smallest blob, as a fraction of the image's pixels (1
 subsample: 0         # [px] grid step k of the coarse pass: one row in k is scanned, the blob is refined
                      # block by block. 0 = automatic: min(width / 160, height / 120), at least 1
                      # (160x120: 1 = exact full-resolution labelling; 640x480: 4). 1..16 forces it.
+size_min_row_pixels: 2  # [px] rows of the blob with fewer pixels do not count for its height (the size
+                        # measure), so that a stray noise pixel of the colour touching the target's top or
+                        # bottom edge does not make it taller; not applied to blobs narrower than 4x this.
 
 # --- Vision state (paper section 4.2.1): 3 positions x 3 sizes + lost left + lost right ------------
 # position: the blob centroid's x, normalised to the image width ((cx + 0.5) / width)

@@ -18,7 +18,9 @@ int32 bbox_y             # [px] top row
 int32 bbox_width         # [px]
 int32 bbox_height        # [px]
 int32 area               # [px] pixels in the blob
-float64 size_measure     # [-] bbox_height / image_height: the quantity the size state is cut on
+int32 size_height        # [px] span of the blob's rows with at least size_min_row_pixels pixels (its height
+                         #      without stray noise pixels on top or below; usually bbox_height)
+float64 size_measure     # [-] size_height / image_height: the quantity the size state is cut on
 float64 cx_norm          # [-] (cx + 0.5) / image_width: 0 left edge, 1 right edge
 float64 cy_norm          # [-] (cy + 0.5) / image_height: 0 top edge, 1 bottom edge
 float64 area_norm        # [-] area / (image_width * image_height)

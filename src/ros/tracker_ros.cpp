@@ -28,6 +28,7 @@ TargetObservation toObservationMsg(const vision::Detection& d, int state, const 
   m.bbox_width = d.bbox.width;
   m.bbox_height = d.bbox.height;
   m.area = d.area;
+  m.size_height = d.size_height;
   m.size_measure = d.size_measure;
   m.cx_norm = d.cx_norm;
   m.cy_norm = d.cy_norm;
@@ -188,10 +189,11 @@ void TrackerRos::reconfigure(yamabico_rl::TrackerConfig& dr, uint32_t /*level*/)
     tracker_.setConfig(next);
     state_.setConfig(next.state);
     config_ = next;
-    ROS_INFO("%s: reconfigured (hue %d..%d, sat %d..%d, val %d..%d, min_area %g, subsample %d, position %g / %g, "
-             "size %g / %g, default lost side %s)",
+    ROS_INFO("%s: reconfigured (hue %d..%d, sat %d..%d, val %d..%d, min_area %g, subsample %d, size_min_row_pixels %d, "
+             "position %g / %g, size %g / %g, default lost side %s)",
              nh_priv_.getNamespace().c_str(), config_.hue_min, config_.hue_max, config_.sat_min, config_.sat_max,
-             config_.val_min, config_.val_max, config_.min_area, config_.subsample, config_.state.position_left_max,
+             config_.val_min, config_.val_max, config_.min_area, config_.subsample, config_.size_min_row_pixels,
+             config_.state.position_left_max,
              config_.state.position_right_min, config_.state.size_medium_min, config_.state.size_large_min,
              config_.state.default_lost_side.c_str());
   } catch (const std::exception& e) {

@@ -37,11 +37,26 @@ void normaliseDetection(Detection& d) {
     return;
   }
   const double w = d.image_width, h = d.image_height;
-  d.size_measure = d.bbox.height / h;
+  if (d.size_height <= 0) d.size_height = d.bbox.height;
+  d.size_measure = d.size_height / h;
   d.cx_norm = (d.cx + 0.5) / w;
   d.cy_norm = (d.cy + 0.5) / h;
   d.area_norm = d.area / (w * h);
   d.bbox_norm = cv::Rect2d(d.bbox.x / w, d.bbox.y / h, d.bbox.width / w, d.bbox.height / h);
+}
+
+int sizeHeight(const int* counts, int rows, int min_row_pixels) {
+  int widest = 0;
+  for (int i = 0; i < rows; ++i) widest = std::max(widest, counts[i]);
+  const int q = widest < 4 * min_row_pixels ? 1 : min_row_pixels;
+  int first = -1, last = -1;
+  for (int i = 0; i < rows; ++i) {
+    if (counts[i] >= q) {
+      if (first < 0) first = i;
+      last = i;
+    }
+  }
+  return first < 0 ? 0 : last - first + 1;
 }
 
 void checkTrackerImage(const cv::Mat& image) {
@@ -98,10 +113,12 @@ inline uint32_t packPixel(const uint8_t* p) {
 struct BlobTracker::Accum {
   int64_t n = 0, sx = 0, sy = 0;
   int min_x = INT_MAX, max_x = -1, min_y = INT_MAX, max_y = -1;
+  int* rows = nullptr;  // pixels per image row (image height entries, zeroed by the owner)
 
   void addRun(int y, int x0, int x1) {  // pixels [x0, x1) of row y
     const int64_t len = x1 - x0;
     n += len;
+    rows[y] += static_cast<int>(len);
     sx += static_cast<int64_t>(x0 + x1 - 1) * len / 2;
     sy += len * y;
     min_x = std::min(min_x, x0);
@@ -112,6 +129,7 @@ struct BlobTracker::Accum {
   void addBlock(int x0, int y0, int x1, int y1) {  // the whole block [x0, x1) x [y0, y1)
     const int64_t w = x1 - x0, h = y1 - y0;
     n += w * h;
+    for (int y = y0; y < y1; ++y) rows[y] += static_cast<int>(w);
     sx += h * (static_cast<int64_t>(x0 + x1 - 1) * w / 2);
     sy += w * (static_cast<int64_t>(y0 + y1 - 1) * h / 2);
     min_x = std::min(min_x, x0);
@@ -119,12 +137,13 @@ struct BlobTracker::Accum {
     min_y = std::min(min_y, y0);
     max_y = std::max(max_y, y1 - 1);
   }
-  void toDetection(Detection& d) const {
+  void toDetection(Detection& d, int min_row_pixels) const {
     d.visible = true;
     d.area = static_cast<int>(n);
     d.cx = static_cast<double>(sx) / static_cast<double>(n);
     d.cy = static_cast<double>(sy) / static_cast<double>(n);
     d.bbox = cv::Rect(min_x, min_y, max_x - min_x + 1, max_y - min_y + 1);
+    d.size_height = sizeHeight(rows + min_y, d.bbox.height, min_row_pixels);
   }
 };
 
@@ -205,10 +224,12 @@ Detection BlobTracker::detectFull(const cv::Mat& image, Encoding e) {
   d.image_height = h;
   if (best >= 0 && stack_[best] >= minAreaPixels(w, h)) {
     Accum acc;
+    row_counts_[0].assign(h, 0);
+    acc.rows = row_counts_[0].data();
     for (int i = best; i < n; ++i) {
       if (parent_[i] == best) acc.addRun(pixel_runs_[i].row, pixel_runs_[i].x0, pixel_runs_[i].x1);
     }
-    acc.toDetection(d);
+    acc.toDetection(d, config_.size_min_row_pixels);
   }
   normaliseDetection(d);
   return d;
@@ -369,13 +390,15 @@ Detection BlobTracker::detectCoarse(const cv::Mat& image, Encoding e, int k) {
   for (int j = 0; j < 3; ++j) {
     if (cand[j] < 0 || 2 * score[cand[j]] < score[cand[0]]) break;
     Accum acc;
+    row_counts_[j].assign(h, 0);
+    acc.rows = row_counts_[j].data();
     growFrom(image, e, k, cand[j], static_cast<uint8_t>(j + 1), acc);
     if (acc.n > best.n) best = acc;
   }
   Detection d;
   d.image_width = w;
   d.image_height = h;
-  if (best.n > 0 && best.n >= minAreaPixels(w, h)) best.toDetection(d);
+  if (best.n > 0 && best.n >= minAreaPixels(w, h)) best.toDetection(d, config_.size_min_row_pixels);
   normaliseDetection(d);
   return d;
 }
@@ -396,8 +419,19 @@ Detection PlainHsvTracker::detect(const cv::Mat& image, Encoding encoding) {
   cv::inRange(hsv_, cv::Scalar(config_.hue_min, config_.sat_min, config_.val_min),
               cv::Scalar(config_.hue_max, config_.sat_max, config_.val_max), mask_);
   const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
-  return fromStats(stats_, centroids_, largestComponent(stats_, n), minAreaPixelsFor(config_, image.cols, image.rows),
-                   image.cols, image.rows);
+  const int best = largestComponent(stats_, n);
+  Detection d =
+      fromStats(stats_, centroids_, best, minAreaPixelsFor(config_, image.cols, image.rows), image.cols, image.rows);
+  if (d.visible) {
+    row_counts_.assign(d.bbox.height, 0);
+    for (int y = 0; y < d.bbox.height; ++y) {
+      const int* l = labels_.ptr<int>(d.bbox.y + y) + d.bbox.x;
+      for (int x = 0; x < d.bbox.width; ++x) row_counts_[y] += l[x] == best;
+    }
+    d.size_height = sizeHeight(row_counts_.data(), d.bbox.height, config_.size_min_row_pixels);
+    normaliseDetection(d);
+  }
+  return d;
 }
 
 }  // namespace vision

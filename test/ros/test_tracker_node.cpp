@@ -135,7 +135,8 @@ TEST_F(TrackerNode, ObservationsCarryTheImageStampsAndStates) {
     EXPECT_GE(o.processing_time, 0.0f);
     if (o.visible) {
       EXPECT_GT(o.area, 0);
-      EXPECT_NEAR(o.size_measure, o.bbox_height / 240.0, 1e-9);
+      EXPECT_NEAR(o.size_measure, o.size_height / 240.0, 1e-9);
+      EXPECT_EQ(o.size_height, o.bbox_height);  // clean image: no stray rows
       EXPECT_NEAR(o.cx_norm, (o.cx + 0.5) / 320.0, 1e-9);
       EXPECT_FALSE(o.position.empty());
     } else {

@@ -381,6 +381,42 @@ TEST_P(TrackerAtResolution, NoiseAndBrightness) {
   EXPECT_FALSE(detectScene(dark, w(), h()).visible);
 }
 
+TEST_P(TrackerAtResolution, StrayPixelTouchingTheTargetDoesNotMakeItTaller) {
+  SyntheticScene s = targetAt(0.5, 0.4);
+  s.target_curve = 0;  // flat top and bottom rims: every row of the target is full width
+  cv::Mat img, mask;
+  renderSyntheticScene(s, w(), h(), img, nullptr, &mask);
+  const cv::Rect box = cv::boundingRect(mask);
+  // One pixel of the target's colour diagonally below its bottom-left corner (8-connected to it).
+  img.at<cv::Vec3b>(box.y + box.height, box.x - 1) = s.target;
+  for (int k : {0, 1}) {
+    TrackerConfig c;
+    c.subsample = k;
+    BlobTracker fast(c);
+    PlainHsvTracker plain(c);
+    for (const Detection& d : {fast.detect(img, Encoding::Bgr8), plain.detect(img, Encoding::Bgr8)}) {
+      ASSERT_TRUE(d.visible);
+      EXPECT_EQ(d.bbox.height, box.height + 1);  // the box includes it ...
+      EXPECT_EQ(d.size_height, box.height);      // ... the size measure does not
+      EXPECT_DOUBLE_EQ(d.size_measure, box.height / double(h()));
+    }
+    c.size_min_row_pixels = 1;  // every row counts: the plain box height
+    EXPECT_EQ(BlobTracker(c).detect(img, Encoding::Bgr8).size_height, box.height + 1);
+  }
+}
+
+TEST(SizeHeight, RowsWithTooFewPixelsAreLeftOutUnlessTheBlobIsNarrow) {
+  const int wide[] = {1, 20, 20, 20, 1, 1};
+  EXPECT_EQ(sizeHeight(wide, 6, 2), 3);
+  EXPECT_EQ(sizeHeight(wide, 6, 1), 6);
+  const int inner_gap[] = {20, 1, 20};  // a thin row inside the blob still counts (span)
+  EXPECT_EQ(sizeHeight(inner_gap, 3, 2), 3);
+  const int narrow[] = {1, 2, 2, 1};  // widest row below 4 x 2: all rows count (a sliver)
+  EXPECT_EQ(sizeHeight(narrow, 4, 2), 4);
+  const int none[] = {0, 0};
+  EXPECT_EQ(sizeHeight(none, 2, 2), 0);
+}
+
 TEST_P(TrackerAtResolution, DebugImageIsDrawn) {
   cv::Mat img, out;
   renderSyntheticScene(targetAt(0.5, 0.5), w(), h(), img);

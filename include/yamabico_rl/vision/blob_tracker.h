@@ -20,9 +20,11 @@
  *  - PlainHsvTracker, the reference: cv::cvtColor(HSV) + cv::inRange + cv::connectedComponentsWithStats
  *    at full resolution; the benchmark and the tests compare the two.
  *
- * Size measure: the blob's height (its box height) divided by the image height. With the camera
- * tilted down and the obstacle standing on the same floor, an occluder cuts the target from the side
- * (whole columns), which shrinks its width and area but leaves its height; see docs/TRACKER.md.
+ * Size measure: the blob's height divided by the image height, where the height is the span of the
+ * rows holding at least size_min_row_pixels of its pixels (so a stray noise pixel touching its top or
+ * bottom edge does not count; for clean images it is the box height). With the camera tilted down and
+ * the obstacle standing on the same floor, an occluder cuts the target from the side (whole columns),
+ * which shrinks its width and area but leaves its height; see docs/TRACKER.md.
  */
 #include <opencv2/core.hpp>
 
@@ -46,15 +48,22 @@ struct Detection {
   double cy = 0.0;           //!< [px] centroid row: mean of the blob's pixel row indices
   cv::Rect bbox;             //!< [px] bounding box (x, y, width, height) of the blob's pixels
   int area = 0;              //!< [px] number of pixels in the blob
-  double size_measure = 0.0; //!< [-] bbox.height / image_height: the quantity the size state is cut on
+  int size_height = 0;       //!< [px] span of the rows with at least size_min_row_pixels pixels (usually bbox.height)
+  double size_measure = 0.0; //!< [-] size_height / image_height: the quantity the size state is cut on
   double cx_norm = 0.0;      //!< [-] (cx + 0.5) / image_width: 0 left edge, 1 right edge
   double cy_norm = 0.0;      //!< [-] (cy + 0.5) / image_height: 0 top edge, 1 bottom edge
   double area_norm = 0.0;    //!< [-] area / (image_width * image_height)
   cv::Rect2d bbox_norm;      //!< [-] bbox divided by the image size (x, w by width; y, h by height)
 };
 
-/** @brief Fills the normalised fields and the size measure from the pixel ones. */
+/** @brief Fills the normalised fields and the size measure from the pixel ones (size_height included). */
 void normaliseDetection(Detection& d);
+
+/**
+ * @brief The size height [px]: the span of the rows whose pixel count is at least `min_row_pixels`,
+ * or of all rows when the widest has fewer than 4 * min_row_pixels. `counts[i]` is row bbox.y + i.
+ */
+int sizeHeight(const int* counts, int rows, int min_row_pixels);
 
 /** @brief Image checks shared by both trackers: CV_8UC3 and not empty, else std::invalid_argument. */
 void checkTrackerImage(const cv::Mat& image);
@@ -114,6 +123,7 @@ class BlobTracker {
   std::vector<uint8_t> full_;     // (gh + 2) x (gw + 2): the whole segment has the colour
   std::vector<uint8_t> visited_;  // gh x gw
   std::vector<int> stack_;
+  std::vector<int> row_counts_[3];  // pixels per image row of each candidate blob
 };
 
 /**
@@ -131,6 +141,7 @@ class PlainHsvTracker {
  private:
   TrackerConfig config_;
   cv::Mat hsv_, mask_, labels_, stats_, centroids_;
+  std::vector<int> row_counts_;
 };
 
 }  // namespace vision
