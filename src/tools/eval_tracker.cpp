@@ -15,7 +15,7 @@
 // Agreement is counted on the fully-in-view frames; every disagreement is listed with its cause:
 // "threshold" when the true value lies within 1.5 px of the threshold it fell on the other side of
 // (pixel discretisation of the rendering), else "other". Frames with the target wholly out of view
-// count the tracker's false detections. Progress on stderr; the last line of stdout is the JSON.
+// or wholly behind the obstacle count the tracker's false detections. Progress on stderr; the last line of stdout is the JSON.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -23,6 +23,8 @@
 #include <map>
 #include <random>
 #include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 #include "cli.h"
 #include "yamabico_rl/sim/camera_model.h"
@@ -36,7 +38,7 @@ using nlohmann::json;
 static const char* kUsage =
     "usage: yamabico bench vision_accuracy [--scenarios N] [--seed S] [--noise SIGMA] [--width W --height H]\n"
     "                                      [--config SIM_YAML] [--tracker TRACKER_YAML] [--show K]\n"
-    "  --scenarios N  random scenarios (default 2000)\n"
+    "  --scenarios N  random scenarios (default 10000)\n"
     "  --seed S       seed of the scenario generator (default 1)\n"
     "  --noise SIGMA  camera pixel noise (default: the sim config's camera/noise_stddev)\n"
     "  --width/--height  camera resolution (default: the sim config's)\n"
@@ -68,10 +70,23 @@ std::vector<P2> hull(std::vector<P2> p) {
 }
 
 struct Truth {
-  enum Kind { FullyInView, Partly, OutOfView } kind = OutOfView;
+  // FullyInView: wholly inside the image and not occluded; Partly: cut by the image border, partly
+  // occluded, or partly behind the camera; Hidden: wholly behind the obstacle; OutOfView: its
+  // silhouette does not meet the image.
+  enum Kind { FullyInView, Partly, Hidden, OutOfView } kind = OutOfView;
   double x_norm = 0, size = 0;  // fully in view only
   bool occluded = false;
 };
+
+const char* kindName(Truth::Kind k) {
+  switch (k) {
+    case Truth::FullyInView: return "fully_in_view";
+    case Truth::Partly: return "partly";
+    case Truth::Hidden: return "hidden";
+    case Truth::OutOfView: return "out_of_view";
+  }
+  return "?";
+}
 
 // Bearing interval [lo, hi] (relative to `ref`, wrapped) that a footprint covers seen from (ex, ey).
 void bearingInterval(const std::vector<std::pair<double, double>>& pts, double ex, double ey, double ref, double& lo,
@@ -127,11 +142,18 @@ Truth truthFor(const sim::CameraModel& cam, const sim::SimConfig& cfg, const sim
       pts.push_back({p.u, p.v});
     }
   }
-  // Also the axis: a target seen from very near may cover the image without an outline point in it.
-  const sim::Projection mid = cam.project(robot, sc.target_x, sc.target_y, 0.5 * ht);
-  if (mid.in_front && mid.u >= 0 && mid.u <= w && mid.v >= 0 && mid.v <= h) any_inside = true;
+  // The silhouette may meet the image without an outline point inside it (seen from very near, or
+  // across a corner): intersect the projected hull with the image rectangle.
+  const std::vector<P2> poly = hull(pts);
+  if (!any_inside && all_front && poly.size() >= 3) {
+    std::vector<cv::Point2f> a, b, inter;
+    for (const P2& p : poly) a.emplace_back(static_cast<float>(p.u), static_cast<float>(p.v));
+    b = {{0.f, 0.f}, {static_cast<float>(w), 0.f}, {static_cast<float>(w), static_cast<float>(h)}, {0.f, static_cast<float>(h)}};
+    any_inside = cv::intersectConvexConvex(a, b, inter, true) > 0.0f;
+  }
 
   Truth t;
+  bool hidden = false;
   // Occlusion: does the obstacle come between the camera and the target at some bearing?
   const sim::Pose2D eye = cam.cameraPose(robot);
   const sim::Obstacle& ob = sc.obstacle;
@@ -155,18 +177,32 @@ Truth truthFor(const sim::CameraModel& cam, const sim::SimConfig& cfg, const sim
     if (lo < hi && ohi - olo < M_PI) {
       const double a = ref + 0.5 * (lo + hi);
       t.occluded = rayDistance(obstacle_outline, eye.x, eye.y, a) < rayDistance(target_outline, eye.x, eye.y, a);
+      // Wholly behind it: every bearing of the target is covered, and the obstacle is at least as tall
+      // (then, nearer, it covers the target's whole height in the image).
+      hidden = t.occluded && olo <= tlo && ohi >= thi && cfg.field.obstacle_height >= ht;
     }
+  }
+  if (pts.empty()) {
+    t.kind = Truth::OutOfView;  // wholly behind the camera
+    return t;
+  }
+  if (!all_front) {
+    t.kind = Truth::Partly;  // partly behind the camera (the robot is next to it): no exact silhouette
+    return t;
   }
   if (!any_inside) {
     t.kind = Truth::OutOfView;
     return t;
   }
-  if (!all_front || !all_inside || t.occluded) {
+  if (hidden) {
+    t.kind = Truth::Hidden;
+    return t;
+  }
+  if (!all_inside || t.occluded) {
     t.kind = Truth::Partly;
     return t;
   }
   t.kind = Truth::FullyInView;
-  const std::vector<P2> poly = hull(pts);
   double area = 0, cu = 0, vmin = 1e9, vmax = -1e9;
   for (size_t i = 0; i < poly.size(); ++i) {
     const P2& a = poly[i];
@@ -208,7 +244,7 @@ int main(int argc, char** argv) {
     if (args.has("width")) cfg.camera.width = static_cast<int>(args.integer("width", cfg.camera.width));
     if (args.has("height")) cfg.camera.height = static_cast<int>(args.integer("height", cfg.camera.height));
     cfg.check();
-    const long long n = args.integer("scenarios", 2000);
+    const long long n = args.integer("scenarios", 10000);
     const uint64_t seed = static_cast<uint64_t>(args.integer("seed", 1));
     const long long show = args.integer("show", 20);
     if (n < 1) throw cli::UsageError("--scenarios must be >= 1");
@@ -226,7 +262,8 @@ int main(int argc, char** argv) {
     const int w = cfg.camera.width, h = cfg.camera.height;
 
     long long full = 0, agree = 0, partly = 0, partly_seen = 0, out = 0, false_detections = 0, plain_agree = 0;
-    long long occluded = 0;
+    long long occluded = 0, hidden_frames = 0;
+    json listed_false = json::array();
     std::map<std::string, long long> causes;
     std::map<std::string, long long> truth_states;
     json listed = json::array();
@@ -244,9 +281,21 @@ int main(int argc, char** argv) {
       const int got_plain = vs.update(dp.visible, dp.cx_norm, dp.size_measure);
       plain_agree += got == got_plain;
       occluded += t.occluded;
-      if (t.kind == Truth::OutOfView) {
-        ++out;
-        false_detections += d.visible;
+      if (t.kind == Truth::OutOfView || t.kind == Truth::Hidden) {
+        ++(t.kind == Truth::OutOfView ? out : hidden_frames);
+        if (d.visible) {
+          ++false_detections;
+          if (static_cast<long long>(listed_false.size()) < show) {
+            listed_false.push_back({{"scenario", i},
+                                    {"truth", kindName(t.kind)},
+                                    {"robot", {sc.robot.x, sc.robot.y, sc.robot.theta}},
+                                    {"target", {sc.target_x, sc.target_y}},
+                                    {"obstacle", {sim::shapeName(sc.obstacle.shape), sc.obstacle.x, sc.obstacle.y,
+                                                  sc.obstacle.width, sc.obstacle.height, sc.obstacle.theta}},
+                                    {"tracker_bbox", {d.bbox.x, d.bbox.y, d.bbox.width, d.bbox.height}},
+                                    {"tracker_area", d.area}});
+          }
+        }
         continue;
       }
       if (t.kind == Truth::Partly) {
@@ -295,12 +344,14 @@ int main(int argc, char** argv) {
     j["partly_detected"] = partly_seen;
     j["occluded"] = occluded;
     j["out_of_view"] = out;
+    j["hidden_behind_obstacle"] = hidden_frames;
     j["false_detections"] = false_detections;
+    j["listed_false_detections"] = listed_false;
     j["agreement_with_plain_hsv"] = static_cast<double>(plain_agree) / n;
     j["listed"] = listed;
     std::cerr << "vision_accuracy: " << agree << " / " << full << " fully-in-view frames agree ("
-              << (full ? 100.0 * agree / full : 0.0) << " %), " << false_detections << " false detections in " << out
-              << " frames without the target\n";
+              << (full ? 100.0 * agree / full : 0.0) << " %), " << false_detections << " false detections in "
+              << out + hidden_frames << " frames without the target in sight\n";
     std::cout << j.dump() << std::endl;
     return 0;
   });
