@@ -4,11 +4,13 @@
 //
 //   yamabico bench tracker [--frames N] [--rounds R] [--seed S] [--noise SIGMA] [--config TRACKER_YAML]
 //
-// Frames: N random synthetic scenes in the simulator's flat colours (yellow target, blue obstacle in
-// front half of the time, grey floor, white walls, non-yellow distractors), rendered at each
-// resolution; the same scenes again with Gaussian noise of SIGMA (default 8) stand for real camera
-// images. Each tracker runs over all frames once per round, alternating; the figure is the median
-// round. Progress on stderr, one JSON object on the last line of stdout.
+// Frames (--source sim, the default): N random scenarios of the simulator's generator (every other
+// one with the robot facing the target at 0.5 .. 3 m, as yamabico_bench_vision_accuracy does),
+// rendered by sim::CameraModel at each resolution; then the same with the camera's pixel noise of
+// SIGMA (default 8), standing for real camera images. --source synthetic uses the tracker's own
+// synthetic scenes instead (barrel-shaped target, occluders, non-yellow distractors). Each tracker
+// runs over all frames once per round, alternating; the figure is the median round. Progress on
+// stderr, one JSON object on the last line of stdout.
 #include <opencv2/core.hpp>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +25,8 @@
 #include <vector>
 
 #include "cli.h"
+#include "yamabico_rl/sim/camera_model.h"
+#include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/vision/blob_tracker.h"
 #include "yamabico_rl/vision/synthetic_scene.h"
 #include "yamabico_rl/vision/vision_state.h"
@@ -96,60 +100,89 @@ nlohmann::json benchSet(const std::vector<cv::Mat>& frames, const TrackerConfig&
 }  // namespace
 
 static const char* kUsage =
-    "usage: yamabico bench tracker [--frames N] [--rounds R] [--seed S] [--noise SIGMA] [--config TRACKER_YAML]\n"
+    "usage: yamabico bench tracker [--frames N] [--rounds R] [--seed S] [--noise SIGMA] [--source sim|synthetic]\n"
+    "                              [--config TRACKER_YAML] [--sim-config SIM_YAML]\n"
     "  --frames N     distinct random frames per resolution (default 300)\n"
     "  --rounds R     timed rounds per tracker, alternating; the median counts (default 7)\n"
     "  --seed S       seed of the scenes and the noise (default 1)\n"
     "  --noise SIGMA  Gaussian noise of the second, noisy set of frames; 0 skips it (default 8)\n"
-    "  --config FILE  tracker parameters (default config/tracker.yaml)\n";
+    "  --source S     sim: simulator renderings (default); synthetic: the tracker's synthetic scenes\n"
+    "  --config FILE  tracker parameters (default config/tracker.yaml)\n"
+    "  --sim-config FILE  simulator parameters for --source sim (default config/sim.yaml)\n";
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-  const cli::Args args(argc, argv, {"frames", "rounds", "seed", "noise", "config"});
-  struct {
-    long long frames, rounds;
-    uint64_t seed;
-    double noise;
-  } opt{args.integer("frames", 300), args.integer("rounds", 7), static_cast<uint64_t>(args.integer("seed", 1)),
-        args.number("noise", 8.0)};
-  if (opt.frames < 1 || opt.rounds < 1 || opt.noise < 0) {
-    throw cli::UsageError("--frames and --rounds must be >= 1, --noise >= 0");
-  }
-  cv::setNumThreads(1);  // one core: OpenCV must not spread cvtColor / inRange / labelling over threads
-  TrackerConfig config;
-  yamabico_rl::loadYamlParams(args.str("config", yamabico_rl::cli::configPath("tracker.yaml")), config);
-  config.check();
-
-  std::mt19937_64 rng(opt.seed);
-  std::vector<SyntheticScene> scenes;
-  for (long long i = 0; i < opt.frames; ++i) scenes.push_back(randomSyntheticScene(rng));
-
-  nlohmann::json result;
-  const std::pair<int, int> sizes[] = {{160, 120}, {320, 240}, {640, 480}};
-  for (int pass = 0; pass < 2; ++pass) {
-    const double noise = pass == 0 ? 0.0 : opt.noise;
-    if (pass == 1 && noise <= 0) break;
-    std::mt19937_64 noise_rng(opt.seed + 1);
-    for (const auto& [w, h] : sizes) {
-      std::vector<cv::Mat> frames(scenes.size());
-      for (size_t i = 0; i < scenes.size(); ++i) {
-        SyntheticScene s = scenes[i];
-        s.noise_stddev = noise;
-        renderSyntheticScene(s, w, h, frames[i], &noise_rng);
-      }
-      const std::string key = std::to_string(w) + "x" + std::to_string(h);
-      std::cerr << "benchmarking " << key << (noise > 0 ? " with noise" : "") << " on " << frames.size()
-                << " frames, " << opt.rounds << " rounds ...\n";
-      nlohmann::json j = benchSet(frames, config, opt.rounds);
-      std::cerr << "  " << j.dump() << "\n";
-      if (pass == 0) result[key] = j;
-      else result["noisy"][key] = j;
+    const cli::Args args(argc, argv, {"frames", "rounds", "seed", "noise", "config", "source", "sim-config"});
+    const std::string source = args.str("source", "sim");
+    if (source != "sim" && source != "synthetic") throw cli::UsageError("--source takes sim or synthetic");
+    struct {
+      long long frames, rounds;
+      uint64_t seed;
+      double noise;
+    } opt{args.integer("frames", 300), args.integer("rounds", 7), static_cast<uint64_t>(args.integer("seed", 1)),
+          args.number("noise", 8.0)};
+    if (opt.frames < 1 || opt.rounds < 1 || opt.noise < 0) {
+      throw cli::UsageError("--frames and --rounds must be >= 1, --noise >= 0");
     }
-  }
-  if (opt.noise > 0) result["noisy"]["noise_stddev"] = opt.noise;
-  result["threads"] = 1;
-  result["seed"] = opt.seed;
-  std::cout << result.dump() << std::endl;
-  return 0;
+    cv::setNumThreads(1);  // one core: OpenCV must not spread cvtColor / inRange / labelling over threads
+    TrackerConfig config;
+    yamabico_rl::loadYamlParams(args.str("config", yamabico_rl::cli::configPath("tracker.yaml")), config);
+    config.check();
+
+    std::mt19937_64 rng(opt.seed);
+    std::vector<SyntheticScene> scenes;
+    std::vector<sim::Scenario> scenarios;
+    sim::SimConfig sim_config;
+    if (source == "sim") {
+      loadYamlParams(args.str("sim-config", cli::configPath("sim.yaml")), sim_config);
+      sim_config.check();
+      sim::ScenarioGenerator gen(sim_config, opt.seed);
+      std::uniform_real_distribution<double> distance(0.5, 3.0);
+      for (long long i = 0; i < opt.frames; ++i) {
+        scenarios.push_back(i % 2 == 0 ? gen.next() : gen.nextAtDistance(distance(rng), 0.5));
+      }
+    } else {
+      for (long long i = 0; i < opt.frames; ++i) scenes.push_back(randomSyntheticScene(rng));
+    }
+
+    nlohmann::json result;
+    const std::pair<int, int> sizes[] = {{160, 120}, {320, 240}, {640, 480}};
+    for (int pass = 0; pass < 2; ++pass) {
+      const double noise = pass == 0 ? 0.0 : opt.noise;
+      if (pass == 1 && noise <= 0) break;
+      for (const auto& [w, h] : sizes) {
+        std::mt19937_64 noise_rng(opt.seed + 1);
+        std::vector<cv::Mat> frames(opt.frames);
+        if (source == "sim") {
+          sim::CameraConfig cc = sim_config.camera;
+          cc.width = w;
+          cc.height = h;
+          cc.noise_stddev = noise;
+          const sim::CameraModel camera(cc, sim_config.field);
+          for (size_t i = 0; i < frames.size(); ++i) {
+            camera.render(scenarios[i], scenarios[i].robot, frames[i], noise > 0 ? &noise_rng : nullptr);
+          }
+        } else {
+          for (size_t i = 0; i < frames.size(); ++i) {
+            SyntheticScene s = scenes[i];
+            s.noise_stddev = noise;
+            renderSyntheticScene(s, w, h, frames[i], &noise_rng);
+          }
+        }
+        const std::string key = std::to_string(w) + "x" + std::to_string(h);
+        std::cerr << "benchmarking " << key << (noise > 0 ? " with noise" : "") << " on " << frames.size()
+                  << " frames, " << opt.rounds << " rounds ...\n";
+        nlohmann::json j = benchSet(frames, config, opt.rounds);
+        std::cerr << "  " << j.dump() << "\n";
+        if (pass == 0) result[key] = j;
+        else result["noisy"][key] = j;
+      }
+    }
+    if (opt.noise > 0) result["noisy"]["noise_stddev"] = opt.noise;
+    result["threads"] = 1;
+    result["seed"] = opt.seed;
+    result["source"] = source;
+    std::cout << result.dump() << std::endl;
+    return 0;
   });
 }
