@@ -150,7 +150,8 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
                      " is outside its allowed range [1, 1000]");
   }
   if (!(min_rate_ >= 0.0) || !(max_rate_ > min_rate_)) {
-    throw ParamError("parameters '" + nh_priv_.resolveName("min_rate") + "' and 'max_rate' must satisfy 0 <= min_rate < max_rate");
+    throw ParamError("parameters '" + nh_priv_.resolveName("min_rate") +
+                     "' and 'max_rate' must satisfy 0 <= min_rate < max_rate");
   }
   ROS_INFO("%s: queue_size = %d, min_rate = %g Hz, max_rate = %g Hz", nh_priv_.getNamespace().c_str(), queue_size,
            min_rate_, max_rate_);
@@ -176,9 +177,9 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
 
   image_sub_ = it_.subscribe(names::kCameraImage, static_cast<uint32_t>(queue_size), &TrackerRos::imageCallback, this,
                              image_transport::TransportHints("raw", ros::TransportHints(), nh_priv_));
-  ROS_INFO("%s: tracking the target on '%s' (subsample %d at 640x480), publishing '%s'", nh_priv_.getNamespace().c_str(),
-           nh_.resolveName(names::kCameraImage).c_str(), tracker_.subsampleFor(640, 480),
-           nh_.resolveName(names::kTargetObservation).c_str());
+  ROS_INFO("%s: tracking the target on '%s' (subsample %d at 640x480), publishing '%s'",
+           nh_priv_.getNamespace().c_str(), nh_.resolveName(names::kCameraImage).c_str(),
+           tracker_.subsampleFor(640, 480), nh_.resolveName(names::kTargetObservation).c_str());
 }
 
 void TrackerRos::reconfigure(yamabico_rl::TrackerConfig& dr, uint32_t /*level*/) {
@@ -197,7 +198,8 @@ void TrackerRos::reconfigure(yamabico_rl::TrackerConfig& dr, uint32_t /*level*/)
              config_.state.position_right_min, config_.state.size_medium_min, config_.state.size_large_min,
              config_.state.default_lost_side.c_str());
   } catch (const std::exception& e) {
-    ROS_ERROR("%s: reconfiguration refused, keeping the previous values: %s", nh_priv_.getNamespace().c_str(), e.what());
+    ROS_ERROR("%s: reconfiguration refused, keeping the previous values: %s", nh_priv_.getNamespace().c_str(),
+              e.what());
     dr = toReconfigure(config_);  // the server publishes what is really in effect
   }
 }

@@ -15,7 +15,8 @@
 // Agreement is counted on the fully-in-view frames; every disagreement is listed with its cause:
 // "threshold" when the true value lies within 1.5 px of the threshold it fell on the other side of
 // (pixel discretisation of the rendering), else "other". Frames with the target wholly out of view
-// or wholly behind the obstacle count the tracker's false detections. Progress on stderr; the last line of stdout is the JSON.
+// or wholly behind the obstacle count the tracker's false detections. Progress on stderr; the last
+// line of stdout is the JSON.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -54,7 +55,9 @@ struct P2 {
 std::vector<P2> hull(std::vector<P2> p) {
   std::sort(p.begin(), p.end(), [](const P2& a, const P2& b) { return a.u < b.u || (a.u == b.u && a.v < b.v); });
   if (p.size() < 3) return p;
-  auto cross = [](const P2& o, const P2& a, const P2& b) { return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u); };
+  auto cross = [](const P2& o, const P2& a, const P2& b) {
+    return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u);
+  };
   std::vector<P2> h(2 * p.size());
   size_t k = 0;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -148,7 +151,8 @@ Truth truthFor(const sim::CameraModel& cam, const sim::SimConfig& cfg, const sim
   if (!any_inside && all_front && poly.size() >= 3) {
     std::vector<cv::Point2f> a, b, inter;
     for (const P2& p : poly) a.emplace_back(static_cast<float>(p.u), static_cast<float>(p.v));
-    b = {{0.f, 0.f}, {static_cast<float>(w), 0.f}, {static_cast<float>(w), static_cast<float>(h)}, {0.f, static_cast<float>(h)}};
+    const float fw = static_cast<float>(w), fh = static_cast<float>(h);
+    b = {{0.f, 0.f}, {fw, 0.f}, {fw, fh}, {0.f, fh}};
     any_inside = cv::intersectConvexConvex(a, b, inter, true) > 0.0f;
   }
 
@@ -167,7 +171,9 @@ Truth truthFor(const sim::CameraModel& cam, const sim::SimConfig& cfg, const sim
     } else {
       const double c = std::cos(ob.theta), s = std::sin(ob.theta), hx = 0.5 * ob.width, hy = 0.5 * ob.height;
       const double lx[4] = {-hx, hx, hx, -hx}, ly[4] = {-hy, -hy, hy, hy};
-      for (int i = 0; i < 4; ++i) obstacle_outline.push_back({ob.x + c * lx[i] - s * ly[i], ob.y + s * lx[i] + c * ly[i]});
+      for (int i = 0; i < 4; ++i) {
+        obstacle_outline.push_back({ob.x + c * lx[i] - s * ly[i], ob.y + s * lx[i] + c * ly[i]});
+      }
     }
     const double ref = std::atan2(sc.target_y - eye.y, sc.target_x - eye.x);
     double tlo, thi, olo, ohi;

@@ -1,9 +1,9 @@
 // yamabico_track: runs the core tracker on image files and prints one JSON line per image,
-//   {"file", "visible", "cx", "cy", "bbox": [x, y, w, h], "area", "size_measure", "position", "size",
-//    "state", "state_index"}
-// in pixels (cx, cy: centroid; size_measure: blob height / image height, see Detection::size_height); position and size are
-// words ("left" / "centre" / "right", "small" / "medium" / "large") and, like the pixel values, null
-// when the target is not visible; state is the vision state's name. The images are taken as one
+//   {"file", "visible", "cx", "cy", "bbox": [x, y, w, h], "area", "size_measure", "size_height",
+//    "position", "size", "state", "state_index", "width", "height"}
+// in pixels (cx, cy: centroid; size_measure: blob height / image height, see Detection::size_height);
+// position and size are words ("left" / "centre" / "right", "small" / "medium" / "large") and, like
+// the pixel values, null when the target is not visible; state is the vision state's name. The images are taken as one
 // sequence: a lost state says on which side the target was seen in the images before.
 // The last line is a summary object: {"images", "visible", "errors", "states": {name: count}}.
 #include <opencv2/imgcodecs.hpp>
@@ -65,7 +65,9 @@ int main(int argc, char** argv) {
         line["size"] = vision::sizeName(vision::stateSize(s));
         ++visible;
       } else {
-        for (const char* k : {"cx", "cy", "bbox", "area", "size_measure", "size_height", "position", "size"}) line[k] = nullptr;
+        for (const char* k : {"cx", "cy", "bbox", "area", "size_measure", "size_height", "position", "size"}) {
+          line[k] = nullptr;
+        }
       }
       line["state"] = vision::stateName(s);
       line["state_index"] = s;

@@ -96,7 +96,8 @@ SyntheticScene randomSyntheticScene(std::mt19937_64& rng) {
     s.patches.push_back(o);
   }
   if (u(rng) < 0.25) {
-    const cv::Vec3b options[] = {colours::kOrange, colours::kGreen, colours::kWhite, colours::kRed, colours::kPaleYellow};
+    const cv::Vec3b options[] = {colours::kOrange, colours::kGreen, colours::kWhite, colours::kRed,
+                                 colours::kPaleYellow};
     SyntheticPatch d;
     d.bgr = options[std::uniform_int_distribution<int>(0, 4)(rng)];
     d.in_front = false;

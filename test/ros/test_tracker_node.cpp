@@ -23,8 +23,8 @@ namespace vision = yamabico_rl::vision;
 
 namespace {
 
-sensor_msgs::ImagePtr makeImage(const vision::SyntheticScene& s, const ros::Time& stamp, const std::string& encoding = "bgr8",
-                                int width = 320, int height = 240) {
+sensor_msgs::ImagePtr makeImage(const vision::SyntheticScene& s, const ros::Time& stamp,
+                                const std::string& encoding = "bgr8", int width = 320, int height = 240) {
   cv::Mat bgr;
   vision::renderSyntheticScene(s, width, height, bgr);
   sensor_msgs::ImagePtr m(new sensor_msgs::Image);
@@ -60,10 +60,11 @@ class TrackerNode : public ::testing::Test {
  protected:
   void SetUp() override {
     image_pub_ = nh_.advertise<sensor_msgs::Image>("camera/image_raw", 20);
-    obs_sub_ = nh_.subscribe<TargetObservation>("target/observation", 100, [this](const TargetObservation::ConstPtr& m) {
-      by_stamp_[m->header.stamp.toNSec()] = *m;
-      order_.push_back(m->header.stamp);
-    });
+    obs_sub_ = nh_.subscribe<TargetObservation>("target/observation", 100,
+                                                [this](const TargetObservation::ConstPtr& m) {
+                                                  by_stamp_[m->header.stamp.toNSec()] = *m;
+                                                  order_.push_back(m->header.stamp);
+                                                });
     ASSERT_TRUE(waitFor([&] { return image_pub_.getNumSubscribers() > 0 && obs_sub_.getNumPublishers() > 0; }, 20.0))
         << "target_tracker did not come up";
   }
@@ -152,8 +153,8 @@ TEST_F(TrackerNode, ObservationsCarryTheImageStampsAndStates) {
 
 TEST_F(TrackerNode, DebugImageOnlyOnDemand) {
   std::vector<sensor_msgs::Image::ConstPtr> debug;
-  ros::Subscriber sub = nh_.subscribe<sensor_msgs::Image>("target/debug_image", 10,
-                                                          [&](const sensor_msgs::Image::ConstPtr& m) { debug.push_back(m); });
+  ros::Subscriber sub = nh_.subscribe<sensor_msgs::Image>(
+      "target/debug_image", 10, [&](const sensor_msgs::Image::ConstPtr& m) { debug.push_back(m); });
   ASSERT_TRUE(waitFor([&] { return sub.getNumPublishers() > 0; }));
   const ros::Time t = nextStamp();
   image_pub_.publish(makeImage(target(0.5, 0.5), t));

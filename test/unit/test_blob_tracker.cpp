@@ -55,7 +55,8 @@ Truth truthOf(const cv::Mat& mask) {
   return t;
 }
 
-Detection detectScene(const SyntheticScene& s, int w, int h, Truth* truth = nullptr, TrackerConfig c = TrackerConfig()) {
+Detection detectScene(const SyntheticScene& s, int w, int h, Truth* truth = nullptr,
+                      TrackerConfig c = TrackerConfig()) {
   cv::Mat img, mask;
   std::mt19937_64 rng(7);
   renderSyntheticScene(s, w, h, img, &rng, &mask);

@@ -74,7 +74,8 @@ TEST(TrackerConfigFiles, YamlListsEveryKeyWithTheDefaults) {
 TEST(TrackerConfigFiles, DynamicReconfigureHasTheSameNamesDefaultsAndRanges) {
   const std::string cfg = readFile(std::string(YAMABICO_SOURCE_DIR) + "/cfg/Tracker.cfg");
   // .add("name", type, level, "doc", default, min, max) or .add("name", str_t, level, "doc", "default", ...)
-  const std::regex add(R"re(\.add\(\s*"(\w+)"\s*,\s*(\w+)\s*,\s*\d+\s*,\s*"[^"]*"\s*,\s*("?[-\w.]+"?)\s*(?:,\s*([-\d.e]+)\s*,\s*([-\d.e]+))?)re");
+  const std::regex add(R"re(\.add\(\s*"(\w+)"\s*,\s*(\w+)\s*,\s*\d+\s*,\s*"[^"]*"\s*,\s*)re"
+                       R"re(("?[-\w.]+"?)\s*(?:,\s*([-\d.e]+)\s*,\s*([-\d.e]+))?)re");
   std::map<std::string, std::smatch> found;
   for (auto it = std::sregex_iterator(cfg.begin(), cfg.end(), add); it != std::sregex_iterator(); ++it) {
     found[(*it)[1].str()] = *it;

@@ -27,7 +27,7 @@ struct TrackerConfig {
   int val_min = 70;         //!< [0..255] lowest value (brightness; keeps shaded yellow)
   int val_max = 255;        //!< [0..255] highest value
   double min_area = 0.0005; //!< [-] smallest blob, as a fraction of the image's pixels (0.0005: 10 px at 160x120)
-  int subsample = 0;        //!< [px] grid step of the coarse pass; 0 = automatic (about width / 160), 1 = full resolution
+  int subsample = 0;        //!< [px] coarse grid step; 0 = automatic (about width / 160), 1 = full resolution
   /** [px] rows of the blob with fewer pixels than this do not count for its height (the size measure):
    *  a stray pixel of the colour touching the blob (camera noise) must not make it taller. Not applied
    *  (taken as 1) when the blob's widest row has fewer than 4 times this many pixels. */
@@ -44,7 +44,8 @@ struct TrackerConfig {
     v("val_max", val_max, 0, 255, "[0..255] highest value");
     v("min_area", min_area, 0.0, 1.0, "[-] smallest blob as a fraction of the image area");
     v("subsample", subsample, 0, 16, "[px] coarse grid step; 0 = automatic, 1 = full resolution");
-    v("size_min_row_pixels", size_min_row_pixels, 1, 64, "[px] rows with fewer pixels do not count for the blob's height");
+    v("size_min_row_pixels", size_min_row_pixels, 1, 64,
+      "[px] rows with fewer pixels do not count for the blob's height");
     state.visit(v);
   }
 

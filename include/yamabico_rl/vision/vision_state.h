@@ -93,7 +93,8 @@ struct VisionStateConfig {
   void visit(V& v) {
     v("position_left_max", position_left_max, 0.0, 1.0, "[-] normalised centroid x below which the target is left");
     v("position_right_min", position_right_min, 0.0, 1.0, "[-] normalised centroid x above which the target is right");
-    v("size_medium_min", size_medium_min, 0.0, 1.0, "[-] size measure (blob height / image height) from which it is medium");
+    v("size_medium_min", size_medium_min, 0.0, 1.0,
+      "[-] size measure (blob height / image height) from which it is medium");
     v("size_large_min", size_large_min, 0.0, 1.0, "[-] size measure from which it is large");
     v("default_lost_side", default_lost_side, 0, 0, "left or right: lost side before the target was ever seen");
   }
