@@ -26,13 +26,18 @@ class Curriculum {
   bool full() const { return !t_.lem || distance() > s_.scenarios.max_target_distance; }
   int level() const { return level_; }
   double distance() const { return t_.lem_start_distance + level_ * t_.lem_distance_step; }
-  double headingSpread() const {
+  /** 0 at the first level, 1 at the full task. */
+  double progress() const {
     const double span = std::max(1e-9, s_.scenarios.max_target_distance - t_.lem_start_distance);
-    const double f = std::min(1.0, (distance() - t_.lem_start_distance) / span);
-    return sim::deg2rad(t_.lem_start_heading_deg + f * (180.0 - t_.lem_start_heading_deg));
+    return std::max(0.0, std::min(1.0, (distance() - t_.lem_start_distance) / span));
   }
+  double headingSpread() const {
+    return sim::deg2rad(t_.lem_start_heading_deg + progress() * (180.0 - t_.lem_start_heading_deg));
+  }
+  /** Obstacles in the way come in gradually: none at the first level, the full share at the full task. */
+  double betweenShare() const { return s_.scenarios.between_share * progress(); }
   sim::Scenario scenario(sim::ScenarioGenerator& gen) const {
-    return full() ? gen.next() : gen.nextAtDistance(distance(), headingSpread());
+    return full() ? gen.next() : gen.nextAtDistance(distance(), headingSpread(), betweenShare());
   }
   /** Records an easy-mission outcome; moves to the next level when the window is good enough. */
   void record(bool success) {
@@ -242,7 +247,7 @@ TrainResult train(const TrainSetup& setup_in, const std::function<void(const std
   summary.som_topographic_error = som.topographic_error;
 
   const sonar::SonarQuantizer quantizer(map, setup.quantizer);
-  TrainResult result{map, QTable(vision::kNumVisionStates * quantizer.stateCount(), kNumActions), {}, summary};
+  TrainResult result{map, QTable(vision::kNumVisionStates * quantizer.stateCount(), kNumActions, setup.train.learn.initial_q), {}, summary};
   learn(setup, map, result.q, result.curve, result.summary, progress, stop);
   result.summary.wall_s = since(t0);
   return result;

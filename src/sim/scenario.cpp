@@ -234,8 +234,12 @@ Scenario ScenarioGenerator::next() {
 }
 
 Scenario ScenarioGenerator::nextAtDistance(double distance, double max_heading_error) {
+  return nextAtDistance(distance, max_heading_error, config_.scenarios.between_share);
+}
+
+Scenario ScenarioGenerator::nextAtDistance(double distance, double max_heading_error, double between_share) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const bool between = u01(rng_) < config_.scenarios.between_share;
+  const bool between = u01(rng_) < between_share;
   return generate(distance, std::fabs(max_heading_error), between);
 }
 

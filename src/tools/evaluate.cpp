@@ -7,16 +7,38 @@
 
 using namespace yamabico_rl;
 
+namespace {
+/** Logs every decision (pose, states, action) of the wrapped controller to stderr. */
+class Tracer : public learning::Controller {
+ public:
+  Tracer(learning::Controller& inner, const sim::World& world) : inner_(inner), world_(world) {}
+  void reset() override { inner_.reset(); }
+  int act(const learning::Observation& obs, std::mt19937_64& rng) override {
+    const int a = inner_.act(obs, rng);
+    const sim::Pose2D p = world_.robotPose();
+    std::cerr << "  step " << world_.steps() << "  pose (" << p.x << ", " << p.y << ", " << p.theta << ")  vision "
+              << vision::stateName(obs.vision) << "  sonar " << sonar::zoneName(obs.sonar_state.zone) << " "
+              << obs.sonar << "  state " << obs.state << "  -> " << learning::actionName(a) << "\n";
+    return a;
+  }
+
+ private:
+  learning::Controller& inner_;
+  const sim::World& world_;
+};
+}  // namespace
+
 static const char* kUsage =
     "usage: yamabico evaluate --scenarios FILE [--policy DIR] [--controller learned|baseline]\n"
-    "                         [--temperature T] [--seed S] [--verbose]\n"
+    "                         [--temperature T] [--seed S] [--verbose] [--trace]\n"
     "  learned (default): the policy's table, greedy (T = 0, the default) or Boltzmann sampling at T;\n"
     "  the simulator and perception are configured as the policy was trained.\n"
-    "  baseline: the hand-written controller (learning/baseline.h) under the package's configs.\n";
+    "  baseline: the hand-written controller (learning/baseline.h) under the package's configs.\n"
+    "  --verbose: one JSON line per scenario; --trace: every decision on stderr.\n";
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"scenarios", "policy", "controller", "temperature", "seed", "config-dir"}, {"verbose"});
+    const cli::Args args(argc, argv, {"scenarios", "policy", "controller", "temperature", "seed", "config-dir"}, {"verbose", "trace"});
     if (!args.has("scenarios")) throw cli::UsageError("--scenarios FILE is required");
     const std::string kind = args.str("controller", "learned");
     if (kind != "learned" && kind != "baseline") throw cli::UsageError("--controller is learned or baseline");
@@ -51,7 +73,10 @@ int main(int argc, char** argv) {
     double steps = 0, ratio = 0;
     for (size_t i = 0; i < scenarios.size(); ++i) {
       std::mt19937_64 rng(streamSeed(seed, i, kStreamEvaluation));
-      const learning::EpisodeResult r = learning::runEpisode(world, perception, scenarios[i], *controller, rng, decision);
+      Tracer tracer(*controller, world);
+      if (args.has("trace")) std::cerr << "scenario " << i << "\n";
+      learning::Controller& c = args.has("trace") ? static_cast<learning::Controller&>(tracer) : *controller;
+      const learning::EpisodeResult r = learning::runEpisode(world, perception, scenarios[i], c, rng, decision);
       success += r.outcome == sim::Outcome::Success;
       collision += r.outcome == sim::Outcome::Collision;
       timeout += r.outcome == sim::Outcome::Timeout;

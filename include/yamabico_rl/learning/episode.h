@@ -34,6 +34,7 @@ struct LearnConfig {
   bool repeat_until_change = true;    //!< hold an action until the state changes
   int max_repeat = 20;                //!< most control periods one decision lasts
   double collision_reward = 0.0;      //!< reward of a collision (the paper: 0)
+  double initial_q = 0.0;             //!< initial value of every Q(s,a) (the paper: e.g. all zeros; > 0 is optimistic)
   BoltzmannConfig boltzmann;
 
   template <class V>
@@ -44,6 +45,7 @@ struct LearnConfig {
     v("repeat_until_change", repeat_until_change, 0, 1, "hold an action until the state changes");
     v("max_repeat", max_repeat, 1, 100000, "most control periods per decision");
     v("collision_reward", collision_reward, -100.0, 100.0, "reward of a collision (paper: 0)");
+    v("initial_q", initial_q, -100.0, 100.0, "initial Q value (optimistic when > 0)");
     boltzmann.visit(v);
   }
 };

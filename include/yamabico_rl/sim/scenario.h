@@ -67,6 +67,8 @@ class ScenarioGenerator {
   /** @brief A scenario with the robot at `distance` [m] from the target (clearance permitting),
    *  facing within `max_heading_error` [rad] of it; for curricula ("learning from easy missions"). */
   Scenario nextAtDistance(double distance, double max_heading_error);
+  /** @brief The same with its own share of obstacles between robot and target. */
+  Scenario nextAtDistance(double distance, double max_heading_error, double between_share);
 
  private:
   /** distance < 0: drawn from the configured range; heading within heading_bound of the target bearing. */
