@@ -58,6 +58,9 @@ QuantizerRos::QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
       throw sonar::SomFileError(std::string(e.what()) + "; " + howToMakeAMap(cfg_.map_file));
     }
   }();
+  if (map.nodeCount() + sonar::kNearCodes > std::numeric_limits<int16_t>::max())
+    throw sonar::SomFileError("SOM map '" + cfg_.map_file + "' has " + std::to_string(map.nodeCount()) +
+                              " nodes: too many for yamabico_rl/SonarState (at most 32639)");
   quantizer_ = std::make_unique<sonar::SonarQuantizer>(std::move(map), cfg_.quantizer);
   const sonar::KohonenMap& m = quantizer_->map();
   ROS_INFO("sonar_quantizer: map '%s': %dx%d %s, %d nodes, max range %.3f m, trained on %llu samples "
