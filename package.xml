@@ -34,6 +34,7 @@
   <depend>cv_bridge</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>rosbag_storage</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>

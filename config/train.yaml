@@ -25,6 +25,7 @@ learning:
   repeat_until_change: true   # hold an action until the state changes (Asada's action repetition)
   max_repeat: 20              # most control periods one decision lasts
   collision_reward: 0.0       # the paper: 0 (reward 1 at the target only)
+  step_reward: 0.0            # reward per control period; < 0 is a cost of time (the paper: 0)
   initial_q: 0.0              # initial value of every Q(s, a); > 0 is optimistic (drives exploration)
   boltzmann:
     t_start: 0.5              # temperature at episode 0

@@ -16,10 +16,11 @@ double decisionDiscount(const LearnConfig& c, int periods) {
   return c.discount_per_period ? std::pow(c.gamma, periods) : c.gamma;
 }
 
-double decisionReward(const LearnConfig& c, sim::Outcome outcome) {
-  if (outcome == sim::Outcome::Success) return 1.0;
-  if (outcome == sim::Outcome::Collision) return c.collision_reward;
-  return 0.0;
+double decisionReward(const LearnConfig& c, sim::Outcome outcome, int periods) {
+  const double time = c.step_reward * periods;
+  if (outcome == sim::Outcome::Success) return 1.0 + time;
+  if (outcome == sim::Outcome::Collision) return c.collision_reward + time;
+  return time;
 }
 
 EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::Scenario& scenario,
@@ -54,7 +55,7 @@ EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::S
              tr.periods < learn.max_repeat);
     ++res.decisions;
     tr.next_state = next;
-    tr.reward = decisionReward(learn, r.outcome);
+    tr.reward = decisionReward(learn, r.outcome, tr.periods);
     tr.terminal = r.outcome == sim::Outcome::Success || r.outcome == sim::Outcome::Collision;
     if (on_transition) on_transition(tr);
     state = next;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "yamabico_rl/sim/explorer.h"
+#include "yamabico_rl/sonar/exploration_data.h"
 #include "yamabico_rl/sonar/som_training.h"
 
 namespace yamabico_rl {
@@ -83,26 +84,19 @@ sonar::SampleMatrix exploreFarZone(const sim::SimConfig& sim_config, const sonar
   sim::RandomExplorer explorer(sim::ExplorerConfig(), streamSeed(seed, 0, kStreamExplorationCommands));
   world.reset(scenarios.next());
   std::vector<double> ranges;
-  sonar::SampleMatrix far(steps, sonar::kFrontSonars);
-  long long n = 0, near_count = 0;
+  sonar::SampleMatrix raw(steps, sonar::kFrontSonars);
   for (long long s = 0; s < steps; ++s) {
     const sim::StepResult r = world.step(explorer.next());
     world.sonarRanges(ranges);
-    const sonar::Readings rd = sonar::applyReadingRules(ranges.data() + quantizer.first_sonar, quantizer.near_threshold, shape.maxRange());
-    if (rd.occupied == 0) {
-      for (int i = 0; i < sonar::kFrontSonars; ++i) far(n, i) = std::min(1.0, rd.used[i] / shape.maxRange());
-      ++n;
-    } else {
-      ++near_count;
-    }
+    for (int i = 0; i < sonar::kFrontSonars; ++i) raw(s, i) = ranges[static_cast<size_t>(quantizer.first_sonar + i)];
     if (r.outcome != sim::Outcome::None) {
       world.reset(scenarios.next());
       explorer.restart();
     }
   }
-  far.conservativeResize(n, sonar::kFrontSonars);
-  if (near) *near = near_count;
-  return far;
+  sonar::FarZoneSamples far = sonar::selectFarZone(raw, quantizer.near_threshold, shape.maxRange());
+  if (near) *near = static_cast<long long>(far.near);
+  return far.normalised;
 }
 
 void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std::vector<CurvePoint>& curve,

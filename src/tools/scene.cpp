@@ -9,21 +9,36 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/sim/world.h"
+#include "yamabico_rl/sonar/som_file.h"
+#include "yamabico_rl/sonar/sonar_state.h"
+#include "yamabico_rl/vision/blob_tracker.h"
 
 using namespace yamabico_rl;
 using nlohmann::json;
 
+namespace {
+std::array<double, sonar::kFrontSonars> ranges(const std::vector<sim::SonarReading>& r, int first) {
+  std::array<double, sonar::kFrontSonars> out{};
+  for (int i = 0; i < sonar::kFrontSonars; ++i) out[i] = r.at(static_cast<size_t>(first + i)).range;
+  return out;
+}
+}  // namespace
+
 static const char* kUsage =
-    "usage: yamabico scene --scenarios FILE [--out DIR] [--noise 0|1] [--config SIM_YAML]\n"
+    "usage: yamabico scene --scenarios FILE [--out DIR] [--noise 0|1] [--config SIM_YAML] [--map MAP]\n"
     "  --scenarios FILE  scenario YAML (see README, Scenario files)\n"
     "  --out DIR         also write the camera image of scenario i as DIR/scene_<i>.png\n"
-    "  --noise 0|1       0: noise-free sensors; 1: the noise configured in the sim config (default 1)\n";
+    "  --noise 0|1       0: noise-free sensors; 1: the noise configured in the sim config (default 1)\n"
+    "  --map MAP         Kohonen map for sonar_state (default: the shipped policy's map)\n"
+    "  each line: robot, sonar (12 readings), vision (the tracker on the camera image, config/tracker.yaml)\n"
+    "  and sonar_state (the quantizer, config/quantizer.yaml)\n";
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"scenarios", "out", "noise", "config"});
+    const cli::Args args(argc, argv, {"scenarios", "out", "noise", "config", "map"});
     if (!args.has("scenarios")) throw cli::UsageError("--scenarios FILE is required");
     sim::SimConfig config = cli::loadSimConfig(args);
     const long long noise = args.integer("noise", 1);
@@ -40,6 +55,22 @@ int main(int argc, char** argv) {
       if (stat(out.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw std::runtime_error("cannot create directory '" + out + "'");
     }
     const auto scenarios = sim::loadScenarios(args.str("scenarios"), config);
+    vision::TrackerConfig tracker_config;
+    loadYamlParams(cli::configPath("tracker.yaml"), tracker_config);
+    vision::BlobTracker tracker(tracker_config);
+    sonar::QuantizerConfig quantizer_config;
+    loadYamlParams(cli::configPath("quantizer.yaml"), quantizer_config, /*allow_unknown=*/true);
+    std::unique_ptr<sonar::SonarQuantizer> quantizer;
+    if (args.has("map")) {
+      quantizer = std::make_unique<sonar::SonarQuantizer>(sonar::loadSomMap(args.str("map")), quantizer_config);
+    } else {
+      try {
+        quantizer = std::make_unique<sonar::SonarQuantizer>(
+            learning::loadPolicy(cli::configPath("policies/default")).map, quantizer_config);
+      } catch (const std::exception& e) {
+        std::cerr << "scene: no sonar_state (no --map, and the shipped policy's map is not usable: " << e.what() << ")\n";
+      }
+    }
     sim::World world(config);
     std::vector<sim::SonarReading> sonar;
     cv::Mat image;
@@ -55,8 +86,23 @@ int main(int argc, char** argv) {
         arr.push_back({{"index", r.index}, {"angle", r.angle}, {"range", r.range}, {"pose", {r.pose.x, r.pose.y, r.pose.theta}}});
       }
       line["sonar"] = arr;
+      world.render(image);
+      {
+        vision::VisionState state(tracker_config.state);  // a snapshot: no memory of earlier frames
+        const vision::Detection d = tracker.detect(image, vision::Encoding::Bgr8);
+        const int v = state.update(d.visible, d.cx_norm, d.size_measure);
+        json vis{{"visible", d.visible}, {"state", vision::stateName(v)}, {"state_index", v}};
+        vis["position"] = d.visible ? json(vision::positionName(vision::statePosition(v))) : json(nullptr);
+        vis["size"] = d.visible ? json(vision::sizeName(vision::stateSize(v))) : json(nullptr);
+        vis["lost"] = d.visible ? json(nullptr) : json(vision::lostSideName(state.lostSide()));
+        line["vision"] = vis;
+      }
+      if (quantizer) {
+        const sonar::SonarState ss = quantizer->quantize(ranges(sonar, quantizer_config.first_sonar).data());
+        line["sonar_state"] = {{"zone", sonar::zoneName(ss.zone)}, {"code", ss.zone == sonar::Zone::kNear ? ss.code : ss.winner},
+                               {"state", ss.state}};
+      }
       if (!out.empty()) {
-        world.render(image);
         std::ostringstream name;
         name << out << "/scene_" << std::setw(3) << std::setfill('0') << i << ".png";
         if (!cv::imwrite(name.str(), image)) throw std::runtime_error("cannot write " + name.str());

@@ -9,7 +9,8 @@
  * changes, the episode ends or max_repeat periods passed; the decision then lasts k periods. The
  * Q update of a decision is
  *   Q(s,a) <- (1 - alpha) Q(s,a) + alpha (r + g max_a' Q(s',a')),  g = gamma^k (discount_per_period)
- * or gamma (per decision); r = 1 on reaching the target, collision_reward on a collision, 0 otherwise.
+ * or gamma (per decision); r = 1 on reaching the target, collision_reward on a collision, 0 otherwise,
+ * plus step_reward per control period (0 in the paper).
  * A success or a collision ends the episode in a terminal state (value 0); a timeout does not (the
  * state it stopped in still has its value).
  */
@@ -34,6 +35,7 @@ struct LearnConfig {
   bool repeat_until_change = true;    //!< hold an action until the state changes
   int max_repeat = 20;                //!< most control periods one decision lasts
   double collision_reward = 0.0;      //!< reward of a collision (the paper: 0)
+  double step_reward = 0.0;           //!< reward per control period (< 0: a cost of time; the paper: 0)
   double initial_q = 0.0;             //!< initial value of every Q(s,a) (the paper: e.g. all zeros; > 0 is optimistic)
   BoltzmannConfig boltzmann;
 
@@ -45,6 +47,7 @@ struct LearnConfig {
     v("repeat_until_change", repeat_until_change, 0, 1, "hold an action until the state changes");
     v("max_repeat", max_repeat, 1, 100000, "most control periods per decision");
     v("collision_reward", collision_reward, -100.0, 100.0, "reward of a collision (paper: 0)");
+    v("step_reward", step_reward, -10.0, 10.0, "reward per control period (paper: 0)");
     v("initial_q", initial_q, -100.0, 100.0, "initial Q value (optimistic when > 0)");
     boltzmann.visit(v);
   }
@@ -95,8 +98,8 @@ struct EpisodeResult {
 
 /** @brief Discount of a decision of `periods` control periods. */
 double decisionDiscount(const LearnConfig& c, int periods);
-/** @brief Reward of a decision that ended with `outcome`. */
-double decisionReward(const LearnConfig& c, sim::Outcome outcome);
+/** @brief Reward of a decision of `periods` control periods that ended with `outcome`. */
+double decisionReward(const LearnConfig& c, sim::Outcome outcome, int periods);
 
 /**
  * @brief Runs one episode from `scenario` to its end. `on_transition`, when given, receives every
