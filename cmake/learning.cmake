@@ -13,7 +13,7 @@ foreach(tool train evaluate)
   yamabico_install_programs(yamabico_${tool})
 endforeach()
 
-foreach(t learning policy)
+foreach(t learning policy trainer)
   if(EXISTS ${PROJECT_SOURCE_DIR}/test/unit/test_${t}.cpp)
     yamabico_add_gtest(test_${t} test/unit/test_${t}.cpp yamabico_learning)
   endif()
