@@ -3,6 +3,7 @@
        ./yamabico sim [rviz:=false] [seed:=N] [scenario:=FILE.yaml] [lockstep:=true]
      yamabico_sim        simulator: sonar, camera, odometry, ground truth, world markers, episodes
      robot_state_publisher   base_link -> sonar_N, camera_link from the URDF made of config/sim.yaml
+     target_tracker      yellow-blob tracker: camera image -> target/observation (vision state), target/debug_image
      yamabico_explorer   random wheel commands (record_csv:=FILE records the front sonar ranges)
      rviz                config/yamabico_rl.rviz -->
 <launch>
@@ -26,6 +27,8 @@
   </include>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+  <include file="$(find yamabico_rl)/launch/tracker.launch"/>
 
   <node pkg="yamabico_rl" type="yamabico_explorer" name="yamabico_explorer" output="screen">
     <rosparam command="load" file="$(find yamabico_rl)/config/explorer.yaml"/>
