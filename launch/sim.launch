@@ -4,6 +4,7 @@
      yamabico_sim        simulator: sonar, camera, odometry, ground truth, world markers, episodes
      robot_state_publisher   base_link -> sonar_N, camera_link from the URDF made of config/sim.yaml
      target_tracker      yellow-blob tracker: camera image -> target/observation (vision state), target/debug_image
+     sonar_quantizer     Kohonen map + near-zone code: sonar -> sonar/state (map: the map argument)
      yamabico_explorer   random wheel commands (record_csv:=FILE records the front sonar ranges)
      rviz                config/yamabico_rl.rviz -->
 <launch>
@@ -14,6 +15,7 @@
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
   <arg name="record_csv" default="" doc="exploration: write the 7 front sonar ranges of every step here"/>
+  <arg name="map" default="$(find yamabico_rl)/config/maps/default_12x8.map" doc="Kohonen map of the sonar quantizer"/>
 
   <param name="/use_sim_time" value="$(arg lockstep)"/>
   <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
@@ -29,6 +31,9 @@
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 
   <include file="$(find yamabico_rl)/launch/tracker.launch"/>
+  <include file="$(find yamabico_rl)/launch/quantizer.launch">
+    <arg name="map_file" value="$(arg map)"/>
+  </include>
 
   <node pkg="yamabico_rl" type="yamabico_explorer" name="yamabico_explorer" output="screen">
     <rosparam command="load" file="$(find yamabico_rl)/config/explorer.yaml"/>

@@ -32,7 +32,8 @@ static const char* kUsage =
     "  --scenarios FILE  scenario YAML (see README, Scenario files)\n"
     "  --out DIR         also write the camera image of scenario i as DIR/scene_<i>.png\n"
     "  --noise 0|1       0: noise-free sensors; 1: the noise configured in the sim config (default 1)\n"
-    "  --map MAP         Kohonen map for sonar_state (default: the shipped policy's map)\n"
+    "  --map MAP         Kohonen map for sonar_state (default: the shipped policy's map, else\n"
+    "                    config/maps/default_12x8.map)\n"
     "  each line: robot, sonar (12 readings), vision (the tracker on the camera image, config/tracker.yaml)\n"
     "  and sonar_state (the quantizer, config/quantizer.yaml)\n";
 
@@ -64,11 +65,12 @@ int main(int argc, char** argv) {
     if (args.has("map")) {
       quantizer = std::make_unique<sonar::SonarQuantizer>(sonar::loadSomMap(args.str("map")), quantizer_config);
     } else {
-      try {
+      try {  // the shipped policy's map, else the shipped exploration map
         quantizer = std::make_unique<sonar::SonarQuantizer>(
             learning::loadPolicy(cli::configPath("policies/default")).map, quantizer_config);
-      } catch (const std::exception& e) {
-        std::cerr << "scene: no sonar_state (no --map, and the shipped policy's map is not usable: " << e.what() << ")\n";
+      } catch (const std::exception&) {
+        quantizer = std::make_unique<sonar::SonarQuantizer>(sonar::loadSomMap(cli::configPath("maps/default_12x8.map")),
+                                                            quantizer_config);
       }
     }
     sim::World world(config);
