@@ -11,6 +11,7 @@
 #include "yamabico_rl/SonarArray.h"
 #include "yamabico_rl/WheelCommand.h"
 #include "yamabico_rl/ros/names.h"
+#include "yamabico_rl/ros/node_main.h"
 #include "yamabico_rl/ros/ros_params.h"
 #include "yamabico_rl/sim/explorer.h"
 
@@ -82,15 +83,4 @@ class Explorer {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "yamabico_explorer");
-  ros::NodeHandle nh, nh_priv("~");
-  try {
-    Explorer e(nh, nh_priv);
-    ros::spin();
-  } catch (const std::exception& e) {
-    ROS_FATAL("yamabico_explorer: %s", e.what());
-    return 1;
-  }
-  return 0;
-}
+int main(int argc, char** argv) { return yamabico_rl::runNode<Explorer>(argc, argv, "yamabico_explorer"); }
