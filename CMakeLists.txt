@@ -9,6 +9,10 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Installed programs (lib/yamabico_rl/) and libraries (lib/) find the package's libraries without
+# LD_LIBRARY_PATH, so a node started by path, by rosrun or by a test's own environment always runs.
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/..")
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH TRUE)
 add_compile_options(-Wall -Wextra)
 
 set(YAMABICO_CATKIN_COMPONENTS
