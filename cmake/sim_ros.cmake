@@ -19,4 +19,4 @@ install(TARGETS yamabico_ros_common yamabico_sim_ros
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 yamabico_install_programs(yamabico_sim yamabico_explorer)
 
-catkin_install_python(PROGRAMS scripts/make_urdf.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/make_urdf.py scripts/yamabico_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
