@@ -9,3 +9,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_lockstep ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_sim)
   add_rostest(test/ros/sim_hz.test DEPENDENCIES yamabico_sim)
 endif()
+
+if(CATKIN_ENABLE_TESTING)
+  add_rostest(test/ros/rviz_topics.test DEPENDENCIES yamabico_sim yamabico_explorer target_tracker sonar_quantizer)
+endif()

@@ -3,7 +3,7 @@
      nodes + 128 sonar states (topic sonar/state, yamabico_rl/SonarState): the Kohonen map's winner
      in the far zone, a 7-bit occupied code in the near zone (paper section 4.2.2).
      Parameters: config/quantizer.yaml; the map file is required (make one with
-     `./yamabico som train --data exploration.csv --out MAP`). -->
+     `./yamabico som train` on exploration data; see docs/SOM.md). -->
 <launch>
   <arg name="map_file" doc="Kohonen map file written by yamabico som train"/>
   <arg name="config" default="$(find yamabico_rl)/config/quantizer.yaml"/>
