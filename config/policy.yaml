@@ -1,0 +1,19 @@
+# Node q_policy (launch/q_policy.launch loads this into its private namespace; in learn mode it
+# loads config/train.yaml too, for seed, max_episodes, window, target_success and learning/...).
+# include/yamabico_rl/ros/policy_ros.h documents the topics and the ordering rules.
+mode: execute              # execute: greedy over the table; learn: Boltzmann sampling + one-step Q-learning
+policy: ""                 # policy directory (./yamabico train --out DIR); empty: an all-zero table (learn mode only)
+map_file: ""               # the sonar_quantizer's Kohonen map: required without a policy; with one, it must be the policy's map
+save_dir: ""               # learn mode: the policy directory the table is written to (required in learn mode)
+save_period: 60.0          # [s] wall time between saves while learning; 0: only when done and at shutdown
+tracker_config: ""         # the tracker.yaml the target_tracker runs (its default_lost_side); empty: the policy's record
+config_dir: ""             # sim.yaml, quantizer.yaml, som.yaml recorded in a saved policy learned from zero
+execute_temperature: 0.0   # execute mode: 0 greedy (ties broken by the seeded rng); > 0 Boltzmann sampling, no learning
+sync_tolerance: 0.0        # [s] 0: pair observation and sonar state by identical stamps (the simulator, lockstep);
+                           #     > 0: the newest of each within this of each other (real time, hardware)
+resend_after: 0.5          # [s] wall time after which the same stamp again (the simulator's idle republication)
+                           #     re-sends the last command; keep below the simulator's lockstep_kick
+shutdown_when_done: true   # learn mode: save and shut down at max_episodes or above target_success
+min_rate: 1.0              # [Hz] a state rate below this is a diagnostics warning
+max_rate: 10000.0          # [Hz] a state rate above this is a diagnostics warning
+marker_height: 0.8         # [m] height of the rviz text above base_link
