@@ -11,3 +11,11 @@ install(TARGETS yamabico_policy_ros
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 yamabico_install_programs(q_policy)
+
+if(CATKIN_ENABLE_TESTING)
+  # The ordering logic against the in-process trainer, every arrival order (no master).
+  yamabico_add_gtest(test_policy_agent test/ros/test_policy_agent.cpp yamabico_policy_ros)
+  if(TARGET test_policy_agent)
+    target_compile_definitions(test_policy_agent PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()
