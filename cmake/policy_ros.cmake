@@ -18,4 +18,14 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_policy_agent)
     target_compile_definitions(test_policy_agent PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
+
+  find_package(rostest REQUIRED)
+  # The node alone against a fake state stream; bad policies refused.
+  add_rostest_gtest(test_policy_node test/ros/policy_node.test test/ros/test_policy_node.cpp)
+  target_link_libraries(test_policy_node yamabico_policy_ros ${catkin_LIBRARIES})
+  add_dependencies(test_policy_node ${${PROJECT_NAME}_EXPORTED_TARGETS} q_policy)
+  # Learning through the lockstep graph gives the in-process trainer's table.
+  add_rostest_gtest(test_equivalence test/ros/train_equivalence.test test/ros/test_equivalence.cpp)
+  target_link_libraries(test_equivalence yamabico_policy_ros ${catkin_LIBRARIES})
+  add_dependencies(test_equivalence ${${PROJECT_NAME}_EXPORTED_TARGETS} q_policy yamabico_sim target_tracker sonar_quantizer)
 endif()

@@ -1,0 +1,35 @@
+<!-- q_policy: the target observation (target/observation) and the sonar state (sonar/state),
+     paired by stamp, make one of 11 x (map nodes + 128) states; the node publishes wheel_cmd, greedy
+     over a learned table (mode execute) or learning (mode learn: Boltzmann sampling + Q update, from
+     a policy or from zero), and q_policy/status, q_policy/marker, /diagnostics.
+     Parameters: config/policy.yaml; in learn mode also config/train.yaml (seed, max_episodes, window,
+     target_success, learning/...). Topics and ordering rules: include/yamabico_rl/ros/policy_ros.h.
+     On hardware, remap `episode` to the node that reports success (and set sync_tolerance). -->
+<launch>
+  <arg name="mode" default="execute" doc="execute (greedy) or learn"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory; empty: learn from zero"/>
+  <arg name="map" default="" doc="the quantizer's map file (required with policy:=''; else checked against the policy's)"/>
+  <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
+  <arg name="seed" default="1" doc="seeds the per-episode action sampling (and execute-mode tie breaking)"/>
+  <arg name="max_episodes" default="0" doc="learn mode: stop after this many episodes (0: train.yaml's value)"/>
+  <arg name="config" default="$(find yamabico_rl)/config/policy.yaml" doc="the node's parameters"/>
+  <arg name="train_config" default="$(find yamabico_rl)/config/train.yaml" doc="learn mode: the learning parameters"/>
+  <arg name="tracker_config" default="$(find yamabico_rl)/config/tracker.yaml" doc="the tracker's parameters (lost side)"/>
+  <arg name="output" default="screen"/>
+  <arg name="required" default="false" doc="end the whole launch when the node ends (learn: when done)"/>
+
+  <node pkg="yamabico_rl" type="q_policy" name="q_policy" output="$(arg output)" required="$(arg required)">
+    <rosparam command="load" file="$(arg config)"/>
+    <rosparam if="$(eval mode == 'learn')" command="load" file="$(arg train_config)"/>
+    <!-- the simulator node draws full-task scenarios: easy missions are the in-process trainer's -->
+    <param if="$(eval mode == 'learn')" name="lem/enabled" value="false"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="policy" value="$(arg policy)"/>
+    <param name="map_file" value="$(arg map)"/>
+    <param name="save_dir" value="$(arg save_dir)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param if="$(eval max_episodes != 0)" name="max_episodes" value="$(arg max_episodes)"/>
+    <param name="tracker_config" value="$(arg tracker_config)"/>
+    <param name="config_dir" value="$(find yamabico_rl)/config"/>
+  </node>
+</launch>
