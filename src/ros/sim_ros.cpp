@@ -152,8 +152,9 @@ void SimRos::endEpisode(sim::Outcome outcome) {
 void SimRos::finishPeriod(const sim::StepResult& r) {
   if (r.outcome == sim::Outcome::None) return;
   const ros::Time t = stamp();
-  publishSensors(t);  // the terminal observation
-  endEpisode(r.outcome);
+  endEpisode(r.outcome);  // first: whoever pairs states with events then knows the sensors at t are terminal
+  publishSensors(t);      // the terminal observation: sonar and (lockstep) camera
+  if (cfg_.lockstep) publishCamera(t);
   if (cfg_.auto_reset) {
     startEpisode(nextScenario());
     if (cfg_.lockstep) {

@@ -8,7 +8,8 @@
  * own rates. Lockstep mode: the node publishes /clock; each wheel command advances the world by
  * exactly one control period, then the sensors of the new state are published once. Nothing else
  * advances the clock (when no command comes for lockstep_kick seconds, the last sensors are
- * published again so a late subscriber can start the loop).
+ * published again so a late subscriber can start the loop). At the end of an episode the episode
+ * event comes first, then the terminal sensors, then (same stamp) the next episode's first sensors.
  */
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
