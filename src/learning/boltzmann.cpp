@@ -3,8 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "yamabico_rl/common/params.h"
+
 namespace yamabico_rl {
 namespace learning {
+
+void BoltzmannConfig::check() const {
+  if (schedule != "episodes" && schedule != "visits") {
+    throw ParamError("parameter 'boltzmann/schedule' = '" + schedule + "' is neither 'episodes' nor 'visits'");
+  }
+}
 
 double scheduledTemperature(const BoltzmannConfig& c, long long episodes) {
   return std::max(c.t_min, c.t_start * std::pow(c.t_decay, static_cast<double>(episodes)));

@@ -1,15 +1,48 @@
 #include "yamabico_rl/learning/episode.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "yamabico_rl/common/params.h"
 
 namespace yamabico_rl {
 namespace learning {
 
+void LearnConfig::check() const {
+  if (repeat_scope != "state" && repeat_scope != "vision_zone") {
+    throw ParamError("parameter 'repeat_scope' = '" + repeat_scope + "' is neither 'state' nor 'vision_zone'");
+  }
+  boltzmann.check();
+}
+
+double QController::stateTemperature(int s) const {
+  if (temperature_ <= 0.0) return 0.0;
+  if (visits_ && boltzmann_.perState()) return scheduledTemperature(boltzmann_, (*visits_)[static_cast<size_t>(s)]);
+  return temperature_;
+}
+
 int QController::act(const Observation& obs, std::mt19937_64& rng) {
-  if (temperature_ <= 0.0) return q_.greedy(obs.state, &rng);
+  const double ts = stateTemperature(obs.state);
+  if (ts <= 0.0) return q_.greedy(obs.state, &rng);
   const double* row = q_.row(obs.state);
-  const double t = effectiveTemperature(boltzmann_, temperature_, row, q_.actions());
+  const double t = effectiveTemperature(boltzmann_, ts, row, q_.actions());
   return boltzmannSample(row, q_.actions(), t, rng);
+}
+
+bool decisionHolds(const LearnConfig& c, const StateSpace& space, int decision_state, int state, int periods) {
+  if (!c.repeat_until_change || periods >= c.max_repeat) return false;
+  if (state == decision_state) return true;
+  if (c.repeat_scope != "vision_zone") return false;
+  int v0, s0, v1, s1;
+  space.split(decision_state, v0, s0);
+  space.split(state, v1, s1);
+  const int far_states = space.sonarStates() - sonar::kNearCodes;  // far-zone states come first
+  return v0 == v1 && s0 < far_states && s1 < far_states;
+}
+
+double learningRate(const LearnConfig& c, std::uint64_t updates) {
+  if (c.alpha_min <= 0.0) return c.alpha;
+  return std::max(c.alpha_min, std::min(c.alpha, 1.0 / (static_cast<double>(updates) + 1.0)));
 }
 
 double decisionDiscount(const LearnConfig& c, int periods) {
@@ -51,8 +84,7 @@ EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::S
       res.path_length += std::hypot(p.x - last.x, p.y - last.y);
       last = p;
       next = perception.observe(world).state;
-    } while (learn.repeat_until_change && r.outcome == sim::Outcome::None && next == state &&
-             tr.periods < learn.max_repeat);
+    } while (r.outcome == sim::Outcome::None && decisionHolds(learn, perception.space(), state, next, tr.periods));
     ++res.decisions;
     tr.next_state = next;
     tr.reward = decisionReward(learn, r.outcome, tr.periods);

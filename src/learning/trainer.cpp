@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <iomanip>
 #include <future>
@@ -71,6 +72,7 @@ struct Worker {
   Perception perception;
   std::vector<Transition> transitions;
   EpisodeResult result;
+  double temperature_sum = 0.0;  //!< sum over the episode's decisions of the state temperature
 };
 
 }  // namespace
@@ -102,6 +104,7 @@ sonar::SampleMatrix exploreFarZone(const sim::SimConfig& sim_config, const sonar
 void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std::vector<CurvePoint>& curve,
            TrainSummary& summary, const std::function<void(const std::string&)>& progress, const volatile bool* stop) {
   const TrainConfig& t = setup.train;
+  t.learn.check();
   const sonar::SonarQuantizer quantizer(map, setup.quantizer);
   const Perception prototype(setup.tracker, quantizer);
   if (q.states() != prototype.space().size() || q.actions() != kNumActions) {
@@ -117,13 +120,28 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
   auto last_progress = t0;
   long long episode = 0;
   long long steps = 0;
+  double last_temperature = 0.0;
+  // Decisions taken per state: the "visits" temperature schedule reads them (frozen during a batch).
+  // Updates per (s, a): the sample-average learning rate reads them.
+  std::vector<std::uint32_t> visits(static_cast<size_t>(q.states()), 0);
+  std::vector<std::uint32_t> updates(static_cast<size_t>(q.states()) * kNumActions, 0);
+  auto apply = [&](const Transition& tr) {
+    std::uint32_t& n = updates[static_cast<size_t>(tr.state) * kNumActions + static_cast<size_t>(tr.action)];
+    q.update(tr.state, tr.action, tr.reward, tr.next_state, tr.terminal, learningRate(t.learn, n),
+             decisionDiscount(t.learn, tr.periods));
+    if (n < UINT32_MAX) ++n;
+    if (visits[static_cast<size_t>(tr.state)] < UINT32_MAX) ++visits[static_cast<size_t>(tr.state)];
+  };
   auto runOne = [&](Worker& w, long long ep, const sim::Scenario& sc, double temperature, bool online) {
     std::mt19937_64 rng(streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), kStreamActions));
     QController controller(q, t.learn.boltzmann, temperature);
+    controller.setVisits(&visits);
     w.transitions.clear();
+    w.temperature_sum = 0.0;
     w.result = runEpisode(w.world, w.perception, sc, controller, rng, t.learn, [&](const Transition& tr) {
+      w.temperature_sum += controller.stateTemperature(tr.state);
       if (online) {
-        q.update(tr.state, tr.action, tr.reward, tr.next_state, tr.terminal, t.learn.alpha, decisionDiscount(t.learn, tr.periods));
+        apply(tr);
       } else {
         w.transitions.push_back(tr);
       }
@@ -153,9 +171,7 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       runOne(*workers[0], episode, scenarios[0], temperature, false);
       for (auto& j : jobs) j.get();
       for (auto& w : workers) {
-        for (const Transition& tr : w->transitions) {
-          q.update(tr.state, tr.action, tr.reward, tr.next_state, tr.terminal, t.learn.alpha, decisionDiscount(t.learn, tr.periods));
-        }
+        for (const Transition& tr : w->transitions) apply(tr);
       }
     }
     for (int i = 0; i < batch; ++i) {
@@ -180,7 +196,8 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       p.outcome = static_cast<int>(r.outcome);
       p.steps = r.steps;
       p.decisions = r.decisions;
-      p.temperature = temperature;
+      p.temperature = t.learn.boltzmann.perState() ? workers[i]->temperature_sum / std::max(1, r.decisions) : temperature;
+      last_temperature = p.temperature;
       p.window_success = window.empty() ? 0.0 : double(window_successes) / double(window.size());
       p.wall_s = since(t0);
       curve.push_back(p);
@@ -203,7 +220,8 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       os << "  success " << 100.0 * (window.empty() ? 0.0 : double(window_successes) / window.size()) << " % of last "
          << window.size() << " full-task trials  " << std::lround(steps / std::max(elapsed, 1e-9)) << " steps/s  T ";
       os.precision(4);
-      os << temperature << "  " << std::setprecision(1) << elapsed << " s";
+      os << last_temperature << (t.learn.boltzmann.perState() ? " (mean over the last episode's states)" : "") << "  "
+         << std::setprecision(1) << elapsed << " s";
       progress(os.str());
     }
   }

@@ -7,12 +7,17 @@
  * p(a) = exp((Q(s,a) - max_b Q(s,b)) / T) / sum_c exp((Q(s,c) - max_b Q(s,b)) / T). Subtracting the
  * maximum keeps every exponent <= 0, so no overflow at any temperature; T -> 0 tends to greedy.
  *
- * Schedule: T(e) = max(t_min, t_start * t_decay^e) after e episodes. With `spread_scaled` the
- * effective temperature in a state is T(e) * (max Q(s) - min Q(s)) + t_floor, so that the amount of
- * exploration follows how much the values of that state differ (a state whose actions are all worth
- * the same is explored uniformly whatever their scale).
+ * Schedule "episodes" (the default): T(e) = max(t_min, t_start * t_decay^e) after e episodes, the same
+ * in every state. Schedule "visits": each state has its own temperature, T(n) = max(t_min,
+ * t_start * t_decay^n) after n decisions were taken in that state (a GLIE schedule: a state is explored
+ * while it is new and becomes greedy as it is learned, whatever the curriculum level or the episode
+ * count); the learner keeps the per-state decision counts (QController::setVisits).
+ * With `spread_scaled` the effective temperature in a state is T * (max Q(s) - min Q(s)) + t_floor, so
+ * that the amount of exploration follows how much the values of that state differ (a state whose
+ * actions are all worth the same is explored uniformly whatever their scale).
  */
 #include <random>
+#include <string>
 
 namespace yamabico_rl {
 namespace learning {
@@ -23,6 +28,7 @@ struct BoltzmannConfig {
   double t_min = 0.005;        //!< lower bound of the schedule
   bool spread_scaled = false;  //!< scale T by the spread of the state's Q values
   double t_floor = 1e-4;       //!< added to the scaled temperature (spread_scaled only)
+  std::string schedule = "episodes";  //!< "episodes" (per episode, all states) or "visits" (per state)
 
   template <class V>
   void visit(V& v) {
@@ -31,10 +37,18 @@ struct BoltzmannConfig {
     v("boltzmann/t_min", t_min, 1e-9, 1e9, "lowest temperature");
     v("boltzmann/spread_scaled", spread_scaled, 0, 1, "scale the temperature by the spread of Q(s)");
     v("boltzmann/t_floor", t_floor, 0.0, 1e9, "added to the spread-scaled temperature");
+    v("boltzmann/schedule", schedule, 0, 0, "episodes (one temperature per episode) or visits (per state, from its decision count)");
   }
+  /** @brief True for the "visits" schedule. */
+  bool perState() const { return schedule == "visits"; }
+  /** @brief Refuses an unknown schedule name (yamabico_rl::ParamError). */
+  void check() const;
 };
 
-/** @brief T(e) of the schedule. */
+/**
+ * @brief T(e) of the schedule: max(t_min, t_start * t_decay^e). With the "episodes" schedule e counts
+ * episodes; with "visits" it is the number of decisions taken in the state.
+ */
 double scheduledTemperature(const BoltzmannConfig& c, long long episodes);
 /** @brief The temperature used in a state whose values are q[0..n-1] (spread scaling applied). */
 double effectiveTemperature(const BoltzmannConfig& c, double scheduled, const double* q, int n);

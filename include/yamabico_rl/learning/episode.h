@@ -6,16 +6,24 @@
  *
  * A decision picks an action in the current combined state. With `repeat_until_change` (Asada's
  * action repetition) the action is held, control period after control period, until the state
- * changes, the episode ends or max_repeat periods passed; the decision then lasts k periods. The
+ * changes, the episode ends or max_repeat periods passed; the decision then lasts k periods. What
+ * counts as a change is `repeat_scope`: "state" (the default), any change of the combined state;
+ * "vision_zone", a change of the vision state, of the sonar zone, or of the near-zone code; moving
+ * from one far-zone map node to another alone does not end the decision (decisionHolds()). The
  * Q update of a decision is
  *   Q(s,a) <- (1 - alpha) Q(s,a) + alpha (r + g max_a' Q(s',a')),  g = gamma^k (discount_per_period)
  * or gamma (per decision); r = 1 on reaching the target, collision_reward on a collision, 0 otherwise,
- * plus step_reward per control period (0 in the paper).
+ * plus step_reward per control period (0 in the paper). The learning rate is `alpha`, or with
+ * alpha_min > 0 the sample-average rate max(alpha_min, min(alpha, 1 / (n + 1))) of the n-th update
+ * of that (s, a) (learningRate()): the first updates average quickly, later ones settle.
  * A success or a collision ends the episode in a terminal state (value 0); a timeout does not (the
  * state it stopped in still has its value).
  */
+#include <cstdint>
 #include <functional>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "yamabico_rl/common/seeds.h"
 #include "yamabico_rl/learning/boltzmann.h"
@@ -29,7 +37,8 @@ namespace learning {
 
 /** @brief The learning rule and the decision structure. */
 struct LearnConfig {
-  double alpha = 0.2;                 //!< learning rate
+  double alpha = 0.2;                 //!< learning rate (the largest one with alpha_min > 0)
+  double alpha_min = 0.0;             //!< > 0: per-(s,a) rate max(alpha_min, min(alpha, 1/(n+1))); 0: constant alpha
   double gamma = 0.98;                //!< discount (per control period or per decision)
   bool discount_per_period = true;    //!< discount gamma^k for a decision lasting k periods
   bool repeat_until_change = true;    //!< hold an action until the state changes
@@ -37,11 +46,13 @@ struct LearnConfig {
   double collision_reward = 0.0;      //!< reward of a collision (the paper: 0)
   double step_reward = 0.0;           //!< reward per control period (< 0: a cost of time; the paper: 0)
   double initial_q = 0.0;             //!< initial value of every Q(s,a) (the paper: e.g. all zeros; > 0 is optimistic)
+  std::string repeat_scope = "state"; //!< what ends a repeated action: "state" or "vision_zone" (file comment)
   BoltzmannConfig boltzmann;
 
   template <class V>
   void visit(V& v) {
     v("alpha", alpha, 0.0, 1.0, "learning rate");
+    v("alpha_min", alpha_min, 0.0, 1.0, "> 0: per-(s,a) rate max(alpha_min, min(alpha, 1/(n+1))) after n updates; 0: constant alpha");
     v("gamma", gamma, 0.0, 1.0, "discount factor");
     v("discount_per_period", discount_per_period, 0, 1, "discount gamma^k for a k-period decision");
     v("repeat_until_change", repeat_until_change, 0, 1, "hold an action until the state changes");
@@ -49,8 +60,11 @@ struct LearnConfig {
     v("collision_reward", collision_reward, -100.0, 100.0, "reward of a collision (paper: 0)");
     v("step_reward", step_reward, -10.0, 10.0, "reward per control period (paper: 0)");
     v("initial_q", initial_q, -100.0, 100.0, "initial Q value (optimistic when > 0)");
+    v("repeat_scope", repeat_scope, 0, 0, "state (any state change ends a repeated action) or vision_zone (far-zone node changes do not)");
     boltzmann.visit(v);
   }
+  /** @brief Refuses unknown names (repeat_scope, boltzmann/schedule) with yamabico_rl::ParamError. */
+  void check() const;
 };
 
 /** @brief One decision, as the learner sees it. */
@@ -73,19 +87,30 @@ class Controller {
   virtual int act(const Observation& obs, std::mt19937_64& rng) = 0;
 };
 
-/** @brief Boltzmann sampling (temperature > 0) or greedy (temperature 0) over a Q table. */
+/**
+ * @brief Boltzmann sampling (temperature > 0) or greedy (temperature 0) over a Q table.
+ *
+ * With the "visits" schedule and per-state decision counts given (setVisits), a sampling controller
+ * uses each state's own temperature scheduledTemperature(boltzmann, visits[s]) instead of the fixed
+ * one (which then only switches sampling on, > 0, or off, 0).
+ */
 class QController : public Controller {
  public:
   QController(const QTable& q, const BoltzmannConfig& boltzmann, double temperature)
       : q_(q), boltzmann_(boltzmann), temperature_(temperature) {}
   void setTemperature(double t) { temperature_ = t; }
   double temperature() const { return temperature_; }
+  /** @brief Per-state decision counts for the "visits" schedule (not owned; nullptr: none). */
+  void setVisits(const std::vector<std::uint32_t>* visits) { visits_ = visits; }
+  /** @brief The temperature sampling uses in state s before spread scaling (0: greedy). */
+  double stateTemperature(int s) const;
   int act(const Observation& obs, std::mt19937_64& rng) override;
 
  private:
   const QTable& q_;
   BoltzmannConfig boltzmann_;
   double temperature_;
+  const std::vector<std::uint32_t>* visits_ = nullptr;
 };
 
 struct EpisodeResult {
@@ -95,6 +120,16 @@ struct EpisodeResult {
   double path_length = 0.0;  //!< [m] travelled by the robot centre
   double shortest = 0.0;     //!< [m] start-to-target distance less the target radius and half the robot length
 };
+
+/**
+ * @brief Whether a decision taken in `decision_state` goes on after `periods` control periods that
+ * ended in `state` (the episode not over): repeat_until_change, periods < max_repeat and no change
+ * in the sense of repeat_scope. The trainer, the evaluator and the policy node share it.
+ */
+bool decisionHolds(const LearnConfig& c, const StateSpace& space, int decision_state, int state, int periods);
+
+/** @brief Learning rate of the update of an (s, a) that was updated `updates` times before. */
+double learningRate(const LearnConfig& c, std::uint64_t updates);
 
 /** @brief Discount of a decision of `periods` control periods. */
 double decisionDiscount(const LearnConfig& c, int periods);
