@@ -32,8 +32,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/src/ros/base_ros.cpp)
 
   # ./yamabico bench base: wheel command published -> frame on the wire (and back), JSON.
   add_executable(yamabico_bench_base src/tools/bench_base.cpp)
-  target_link_libraries(yamabico_bench_base yamabico_base ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
+  target_link_libraries(yamabico_bench_base yamabico_base yamabico_common ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
   add_dependencies(yamabico_bench_base ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+  target_compile_definitions(yamabico_bench_base PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   install(TARGETS yamabico_base_ros yamabico_base_emulator_ros
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

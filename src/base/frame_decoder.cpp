@@ -47,6 +47,7 @@ void FrameDecoder::accept(size_t total, std::vector<Frame>& out) {
   f.length = p[2];
   f.type = p[3];
   f.seq = p[4];
+  f.offset = stats_.bytes - (buf_.size() - head_);
   std::memcpy(f.payload.data(), p + kHeaderSize, f.length);
   out.push_back(f);
   ++stats_.frames;

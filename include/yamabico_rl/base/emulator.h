@@ -126,6 +126,8 @@ class BaseEmulator {
   /** @brief Disconnect: motors stop, the session ends, the pty and its symlink vanish. */
   void close();
   bool isOpen() const { return pty_.isOpen(); }
+  /** @brief The pty master's descriptor (-1 when closed), to wait on. */
+  int fd() const { return pty_.fd(); }
   const std::string& slavePath() const { return pty_.slavePath(); }
   const std::string& link() const { return cfg_.link; }
 

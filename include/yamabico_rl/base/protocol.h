@@ -60,6 +60,7 @@ struct Frame {
   uint8_t seq = 0;
   uint8_t length = 0;                         //!< payload bytes used
   std::array<uint8_t, kMaxPayload> payload{};
+  uint64_t offset = 0;                        //!< decoder: position of its first byte in the stream
 };
 
 /** @brief Appends the frame for @p payload to @p out; throws std::length_error when n > kMaxPayload. */
