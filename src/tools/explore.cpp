@@ -9,6 +9,7 @@
 #include "yamabico_rl/sim/explorer.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/sim/world.h"
+#include "yamabico_rl/sonar/sonar_state.h"
 
 using namespace yamabico_rl;
 
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
     const int front = static_cast<int>(args.integer("front", 7));
     if (front < 1 || front > config.sonar.count) throw cli::UsageError("--front must be in [1, sonar count]");
 
+    sonar::QuantizerConfig quantizer;
+    loadYamlParams(cli::configPath("quantizer.yaml"), quantizer, /*allow_unknown=*/true);
     const auto t0 = std::chrono::steady_clock::now();
     sim::World world(config);
     sim::ScenarioGenerator scenarios(config, static_cast<uint64_t>(seed));
@@ -44,13 +47,13 @@ int main(int argc, char** argv) {
     for (long long s = 0; s < steps; ++s) {
       const sim::StepResult r = world.step(explorer.next());
       world.sonarRanges(ranges);
-      bool is_near = false;
-      for (int i = 0; i < front; ++i) {
-        csv << (i ? "," : "") << ranges[i];
-        is_near |= ranges[i] < 0.20;
-      }
+      for (int i = 0; i < front; ++i) csv << (i ? "," : "") << ranges[i];
       csv << "\n";
-      near += is_near;
+      // The quantizer's own zone rule (config/quantizer.yaml's D_T; a reading at D_T is near).
+      if (front >= sonar::kFrontSonars) {
+        near += sonar::applyReadingRules(ranges.data() + quantizer.first_sonar, quantizer.near_threshold,
+                                         config.sonar.max_range).occupied != 0;
+      }
       if (r.outcome != sim::Outcome::None) {
         world.reset(scenarios.next());
         explorer.restart();
