@@ -1,0 +1,98 @@
+<!-- The robot: the learned policy drives the Yamabico over its RS232C link (paper, section 5.2).
+       ./yamabico robot [port:=/dev/ttyUSB0] [baud:=115200] [camera_device:=/dev/video0] [policy:=DIR]
+                        [mode:=execute|learn] [rviz:=true] [remote_host:=workstation]
+       ./yamabico robot emulate:=true      the same graph against the base emulator: no robot needed
+     yamabico_base           RS232C driver: wheel_cmd -> the base; odom (+ tf), sonar, sonar/range_N,
+                             /diagnostics <- the base (docs/PROTOCOL.md); command watchdog, reconnection
+     camera                  image_publisher (ROS image_pipeline) opening camera_device (a V4L device, a
+                             video file or an image) -> camera/image_raw; with emulate:=true the emulator's
+                             rendered camera instead
+     yamabico_base_emulator  (emulate:=true) the base on a pty, driving the simulated robot: the simulated
+                             world's sonar, encoders, camera, ground truth and episode events
+     robot_state_publisher   base_link -> sonar_N, camera_link (URDF from config/sim.yaml)
+     target_tracker          camera image -> target/observation (vision state)
+     sonar_quantizer         sonar -> sonar/state, on the policy's Kohonen map
+     q_policy                mode execute (greedy over the policy's Q table) or learn (from the policy);
+                             pairs observation and sonar state within sync_tolerance (real time)
+     rviz                    (rviz:=true) config/yamabico_rl.rviz
+     With remote_host:=HOST the tracker, quantizer and policy run on that workstation (a ROS <machine>, as
+     the paper ran image processing and learning beside the robot): HOST must reach this master, have the
+     package installed at the same path, and remote_env_loader must name its environment script. -->
+<launch>
+  <arg name="emulate" default="false" doc="run against yamabico_base_emulator instead of the robot"/>
+  <arg name="port" default="/dev/ttyUSB0" doc="the base's serial device (ignored with emulate:=true)"/>
+  <arg name="baud" default="115200" doc="baud rate, 8N1"/>
+  <arg name="camera_device" default="/dev/video0" doc="camera: a video device, a video file or an image file"/>
+  <arg name="camera_rate" default="10" doc="[Hz] camera frames"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
+  <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
+  <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
+  <arg name="with_policy" default="true" doc="false: no q_policy (drive wheel_cmd / cmd_vel yourself)"/>
+  <arg name="sync_tolerance" default="0.15" doc="[s] q_policy pairs observation and sonar state within this"/>
+  <arg name="map" default="" doc="the quantizer's map; empty: the policy's, else the shipped default"/>
+  <arg name="default_map" default="$(find yamabico_rl)/config/maps/default_12x8.map"/>
+  <arg name="seed" default="1" doc="seeds the policy's sampling (and the emulator's world)"/>
+  <arg name="rviz" default="false" doc="open rviz"/>
+  <arg name="remote_host" default="" doc="run tracker, quantizer and policy on this host (empty: here)"/>
+  <arg name="remote_user" default="$(optenv USER root)" doc="user on remote_host"/>
+  <arg name="remote_env_loader" default="$(optenv ROS_ENV_LOADER /opt/ros/noetic/env.sh)" doc="environment script on remote_host"/>
+  <arg name="emulator_link" default="/tmp/yamabico_base" doc="emulate:=true: the emulator's pty symlink"/>
+  <arg name="scenario" default="" doc="emulate:=true: scenario YAML to cycle through; empty: random"/>
+  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF) and the emulated world"/>
+  <arg name="output" default="screen"/>
+  <!-- the map the policy names in its q_table.txt ("map som_<hash>.map"), as train.launch finds it
+       (a missing policy stops the launch here, naming the file) -->
+  <arg name="map_used" value="$(eval map if map else ((policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if (with_policy and policy) else default_map))"/>
+
+  <param name="/use_sim_time" value="false"/>
+  <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+  <!-- The base: the robot on `port`, or the emulator's pseudo-terminal. -->
+  <include if="$(arg emulate)" file="$(find yamabico_rl)/launch/base_emulator.launch">
+    <arg name="link" value="$(arg emulator_link)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="sim_config" value="$(arg sim_config)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find yamabico_rl)/launch/base.launch">
+    <arg name="port" value="$(eval emulator_link if emulate else port)"/>
+    <arg name="baud" value="$(arg baud)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <!-- The camera: a maintained driver (image_pipeline's image_publisher) on the robot. -->
+  <node unless="$(arg emulate)" pkg="image_publisher" type="image_publisher" name="camera" output="$(arg output)">
+    <param name="filename" value="$(arg camera_device)"/>
+    <param name="publish_rate" value="$(arg camera_rate)"/>
+    <param name="frame_id" value="camera_optical_frame"/>
+  </node>
+
+  <!-- Perception and policy: here, or on remote_host. -->
+  <group>
+    <machine if="$(eval remote_host != '')" name="workstation" address="$(arg remote_host)" user="$(arg remote_user)"
+             env-loader="$(arg remote_env_loader)" default="true"/>
+    <include file="$(find yamabico_rl)/launch/tracker.launch">
+      <arg name="output" value="$(arg output)"/>
+    </include>
+    <node pkg="yamabico_rl" type="sonar_quantizer" name="sonar_quantizer" output="$(arg output)" required="true">
+      <rosparam command="load" file="$(find yamabico_rl)/config/quantizer.yaml"/>
+      <param name="map_file" value="$(arg map_used)"/>
+    </node>
+    <group if="$(arg with_policy)">
+      <include file="$(find yamabico_rl)/launch/q_policy.launch">
+        <arg name="mode" value="$(arg mode)"/>
+        <arg name="policy" value="$(arg policy)"/>
+        <arg name="map" value="$(arg map_used)"/>
+        <arg name="save_dir" value="$(arg save_dir)"/>
+        <arg name="seed" value="$(arg seed)"/>
+        <arg name="output" value="$(arg output)"/>
+      </include>
+      <!-- real time: the camera and the sonar are separate streams (after the include: overrides policy.yaml) -->
+      <param name="q_policy/sync_tolerance" value="$(arg sync_tolerance)"/>
+    </group>
+  </group>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find yamabico_rl)/config/yamabico_rl.rviz"/>
+</launch>
