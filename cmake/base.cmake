@@ -63,11 +63,19 @@ if(CATKIN_ENABLE_TESTING AND TARGET yamabico_base_node)
       add_dependencies(test_base_${t} ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_base_node yamabico_base_emulator)
     endif()
   endforeach()
-  if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/base_policy.test)
+  # The whole bringup against the emulator reaches the target: needs the shipped policy.
+  if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/base_policy.test AND EXISTS ${PROJECT_SOURCE_DIR}/config/policies/default/q_table.txt)
     add_rostest_gtest(test_base_policy test/ros/base_policy.test test/ros/test_base_policy.cpp)
     target_link_libraries(test_base_policy ${catkin_LIBRARIES})
     add_dependencies(test_base_policy ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_base_node yamabico_base_emulator
                      q_policy target_tracker sonar_quantizer)
+  elseif(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/base_policy.test)
+    message(STATUS "yamabico_rl: test_base_policy left out: no config/policies/default yet")
+    # Built anyway, to run by hand with another policy: rostest yamabico_rl base_policy.test policy:=DIR
+    add_executable(test_base_policy test/ros/test_base_policy.cpp)
+    target_link_libraries(test_base_policy ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    add_dependencies(test_base_policy ${${PROJECT_NAME}_EXPORTED_TARGETS})
+    set_target_properties(test_base_policy PROPERTIES EXCLUDE_FROM_ALL TRUE)
   endif()
 endif()
 

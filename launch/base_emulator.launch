@@ -11,6 +11,7 @@
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="the simulated world"/>
   <arg name="config" default="$(find yamabico_rl)/config/base_emulator.yaml" doc="the emulated base"/>
   <arg name="publish_camera" default="true" doc="publish the simulated camera image"/>
+  <arg name="camera_rate" default="10" doc="[Hz] camera frames"/>
   <arg name="output" default="screen"/>
 
   <node pkg="yamabico_rl" type="yamabico_base_emulator" name="yamabico_base_emulator" output="$(arg output)">
@@ -20,5 +21,6 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="scenario_file" value="$(arg scenario)"/>
     <param name="publish_camera" value="$(arg publish_camera)"/>
+    <param name="camera_rate" value="$(arg camera_rate)"/>
   </node>
 </launch>

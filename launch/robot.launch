@@ -23,7 +23,7 @@
   <arg name="port" default="/dev/ttyUSB0" doc="the base's serial device (ignored with emulate:=true)"/>
   <arg name="baud" default="115200" doc="baud rate, 8N1"/>
   <arg name="camera_device" default="/dev/video0" doc="camera: a video device, a video file or an image file"/>
-  <arg name="camera_rate" default="10" doc="[Hz] camera frames"/>
+  <arg name="camera_rate" default="5" doc="[Hz] camera frames = decisions: 1 / control_period of the policy's training (sim.yaml)"/>
   <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
   <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
@@ -54,6 +54,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="sim_config" value="$(arg sim_config)"/>
+    <arg name="camera_rate" value="$(arg camera_rate)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <include file="$(find yamabico_rl)/launch/base.launch">
