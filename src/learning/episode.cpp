@@ -45,6 +45,34 @@ double learningRate(const LearnConfig& c, std::uint64_t updates) {
   return std::max(c.alpha_min, std::min(c.alpha, 1.0 / (static_cast<double>(updates) + 1.0)));
 }
 
+QLearner::QLearner(QTable& q, const LearnConfig& c)
+    : q_(q), c_(c), visits_(static_cast<size_t>(q.states()), 0),
+      updates_(static_cast<size_t>(q.states()) * static_cast<size_t>(q.actions()), 0) {}
+
+void QLearner::apply(const Transition& tr, double alpha) {
+  q_.update(tr.state, tr.action, tr.reward, tr.next_state, tr.terminal, alpha, decisionDiscount(c_, tr.periods));
+}
+
+void QLearner::update(const Transition& tr) {
+  std::uint32_t& n = updates_[static_cast<size_t>(tr.state) * static_cast<size_t>(q_.actions()) + static_cast<size_t>(tr.action)];
+  apply(tr, learningRate(c_, n));
+  if (n < UINT32_MAX) ++n;
+  std::uint32_t& v = visits_[static_cast<size_t>(tr.state)];
+  if (v < UINT32_MAX) ++v;
+}
+
+void QLearner::endEpisode(const std::vector<Transition>& episode) {
+  if (c_.replay_episodes <= 0) return;
+  memory_.push_back(episode);
+  while (static_cast<int>(memory_.size()) > c_.replay_episodes) memory_.pop_front();
+  for (auto ep = memory_.rbegin(); ep != memory_.rend(); ++ep) {
+    for (auto it = ep->rbegin(); it != ep->rend(); ++it) {
+      const std::uint32_t n = updates_[static_cast<size_t>(it->state) * static_cast<size_t>(q_.actions()) + static_cast<size_t>(it->action)];
+      apply(*it, learningRate(c_, n > 0 ? n - 1 : 0));
+    }
+  }
+}
+
 double decisionDiscount(const LearnConfig& c, int periods) {
   return c.discount_per_period ? std::pow(c.gamma, periods) : c.gamma;
 }
@@ -93,6 +121,8 @@ EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::S
     state = next;
     if (r.outcome != sim::Outcome::None) {
       res.outcome = r.outcome;
+      res.touched_wall = r.touched_wall;
+      res.touched_obstacle = r.touched_obstacle;
       break;
     }
   }

@@ -121,31 +121,20 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
   long long episode = 0;
   long long steps = 0;
   double last_temperature = 0.0;
-  // Decisions taken per state: the "visits" temperature schedule reads them (frozen during a batch).
-  // Updates per (s, a): the sample-average learning rate reads them.
-  std::vector<std::uint32_t> visits(static_cast<size_t>(q.states()), 0);
-  std::vector<std::uint32_t> updates(static_cast<size_t>(q.states()) * kNumActions, 0);
-  auto apply = [&](const Transition& tr) {
-    std::uint32_t& n = updates[static_cast<size_t>(tr.state) * kNumActions + static_cast<size_t>(tr.action)];
-    q.update(tr.state, tr.action, tr.reward, tr.next_state, tr.terminal, learningRate(t.learn, n),
-             decisionDiscount(t.learn, tr.periods));
-    if (n < UINT32_MAX) ++n;
-    if (visits[static_cast<size_t>(tr.state)] < UINT32_MAX) ++visits[static_cast<size_t>(tr.state)];
-  };
+  // The table's updates and the counts the schedules read (frozen during a batch of W > 1 episodes).
+  QLearner learner(q, t.learn);
   auto runOne = [&](Worker& w, long long ep, const sim::Scenario& sc, double temperature, bool online) {
     std::mt19937_64 rng(streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), kStreamActions));
     QController controller(q, t.learn.boltzmann, temperature);
-    controller.setVisits(&visits);
+    controller.setVisits(&learner.visits());
     w.transitions.clear();
     w.temperature_sum = 0.0;
     w.result = runEpisode(w.world, w.perception, sc, controller, rng, t.learn, [&](const Transition& tr) {
       w.temperature_sum += controller.stateTemperature(tr.state);
-      if (online) {
-        apply(tr);
-      } else {
-        w.transitions.push_back(tr);
-      }
+      if (online) learner.update(tr);
+      w.transitions.push_back(tr);
     });
+    if (online) learner.endEpisode(w.transitions);
   };
 
   bool done = false;
@@ -171,7 +160,8 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       runOne(*workers[0], episode, scenarios[0], temperature, false);
       for (auto& j : jobs) j.get();
       for (auto& w : workers) {
-        for (const Transition& tr : w->transitions) apply(tr);
+        for (const Transition& tr : w->transitions) learner.update(tr);
+        learner.endEpisode(w->transitions);
       }
     }
     for (int i = 0; i < batch; ++i) {

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
       decision.repeat_until_change = false;
     }
     const uint64_t seed = static_cast<uint64_t>(args.integer("seed", 1));
-    long long success = 0, collision = 0, timeout = 0;
+    long long success = 0, collision = 0, timeout = 0, wall = 0, obstacle = 0;
     double steps = 0, ratio = 0;
     for (size_t i = 0; i < scenarios.size(); ++i) {
       std::mt19937_64 rng(streamSeed(seed, i, kStreamEvaluation));
@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
       success += r.outcome == sim::Outcome::Success;
       collision += r.outcome == sim::Outcome::Collision;
       timeout += r.outcome == sim::Outcome::Timeout;
+      wall += r.outcome == sim::Outcome::Collision && r.touched_wall;
+      obstacle += r.outcome == sim::Outcome::Collision && r.touched_obstacle;
       steps += r.steps;
       ratio += r.path_length / r.shortest;
       if (args.has("verbose")) {
@@ -90,6 +92,7 @@ int main(int argc, char** argv) {
     const double n = static_cast<double>(scenarios.size());
     nlohmann::json j{{"scenarios", scenarios.size()}, {"controller", kind}, {"temperature", temperature},
                      {"success_rate", success / n}, {"collision_rate", collision / n}, {"timeout_rate", timeout / n},
+                     {"wall_collision_rate", wall / n}, {"obstacle_collision_rate", obstacle / n},
                      {"mean_steps", steps / n}, {"mean_path_ratio", ratio / n}};
     if (have_policy) j["policy"] = policy_dir;
     std::cout << j.dump() << "\n";

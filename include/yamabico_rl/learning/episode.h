@@ -20,6 +20,7 @@
  * state it stopped in still has its value).
  */
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <random>
 #include <string>
@@ -47,6 +48,7 @@ struct LearnConfig {
   double step_reward = 0.0;           //!< reward per control period (< 0: a cost of time; the paper: 0)
   double initial_q = 0.0;             //!< initial value of every Q(s,a) (the paper: e.g. all zeros; > 0 is optimistic)
   std::string repeat_scope = "state"; //!< what ends a repeated action: "state" or "vision_zone" (file comment)
+  int replay_episodes = 0;            //!< after each episode, re-apply the last K episodes' updates (QLearner); 0: the paper
   BoltzmannConfig boltzmann;
 
   template <class V>
@@ -61,6 +63,7 @@ struct LearnConfig {
     v("step_reward", step_reward, -10.0, 10.0, "reward per control period (paper: 0)");
     v("initial_q", initial_q, -100.0, 100.0, "initial Q value (optimistic when > 0)");
     v("repeat_scope", repeat_scope, 0, 0, "state (any state change ends a repeated action) or vision_zone (far-zone node changes do not)");
+    v("replay_episodes", replay_episodes, 0, 100000, "after each episode replay the last K episodes backwards (paper: 0)");
     boltzmann.visit(v);
   }
   /** @brief Refuses unknown names (repeat_scope, boltzmann/schedule) with yamabico_rl::ParamError. */
@@ -119,6 +122,8 @@ struct EpisodeResult {
   int decisions = 0;
   double path_length = 0.0;  //!< [m] travelled by the robot centre
   double shortest = 0.0;     //!< [m] start-to-target distance less the target radius and half the robot length
+  bool touched_wall = false;      //!< the collision that ended it was with a wall
+  bool touched_obstacle = false;  //!< ... with the obstacle
 };
 
 /**
@@ -127,6 +132,39 @@ struct EpisodeResult {
  * in the sense of repeat_scope. The trainer, the evaluator and the policy node share it.
  */
 bool decisionHolds(const LearnConfig& c, const StateSpace& space, int decision_state, int state, int periods);
+
+/**
+ * @brief The learner's side of one-step Q-learning, shared by learning::learn and the policy node so
+ * that both update identically: each decision's update with the learning-rate schedule, the per-state
+ * decision counts (the "visits" temperature schedule reads them) and the per-(s, a) update counts (the
+ * sample-average rate reads them), and, with replay_episodes = K > 0, experience replay (Lin 1992):
+ * after each episode the transitions of the last K episodes (this one included) are applied again,
+ * newest episode first and each from its last decision to its first, so that a reward reaches the
+ * start of the path at once and every lived transition is used K times. Replayed updates are the same
+ * one-step rule (at the rate of the pair's last update) and are not counted. Deterministic: no random
+ * choice is involved.
+ */
+class QLearner {
+ public:
+  QLearner(QTable& q, const LearnConfig& c);
+  /** @brief One decision's update, at once (online). */
+  void update(const Transition& tr);
+  /** @brief End of an episode whose transitions (in order) are `episode`: the replay passes, if any. */
+  void endEpisode(const std::vector<Transition>& episode);
+  /** @brief Decisions taken per state (QController::setVisits). */
+  const std::vector<std::uint32_t>& visits() const { return visits_; }
+  /** @brief Updates applied per (s, a), index s * actions + a. */
+  const std::vector<std::uint32_t>& updates() const { return updates_; }
+  const QTable& table() const { return q_; }
+
+ private:
+  void apply(const Transition& tr, double alpha);
+  QTable& q_;
+  LearnConfig c_;
+  std::vector<std::uint32_t> visits_;
+  std::vector<std::uint32_t> updates_;
+  std::deque<std::vector<Transition>> memory_;  //!< the last replay_episodes episodes, newest last
+};
 
 /** @brief Learning rate of the update of an (s, a) that was updated `updates` times before. */
 double learningRate(const LearnConfig& c, std::uint64_t updates);
