@@ -32,13 +32,15 @@ TEST(BaseFaults, GarbageAndBadCrcsAreCountedAndSurvived) {
   // corrupts only CRCs), lost nothing else, and stayed connected throughout.
   ASSERT_TRUE(waitFor(
       [&] {
+        // (a lost frame shows in "missed frames" when the next valid one arrives)
         return w.freshDiagnostics(1.0) && w.driver.num("bad crc") == w.emulator.num("injected bad crc") &&
-               w.driver.num("garbage bytes") == w.emulator.num("injected garbage bytes");
+               w.driver.num("garbage bytes") == w.emulator.num("injected garbage bytes") &&
+               w.driver.num("missed frames") == w.emulator.num("injected bad crc");
       },
       5.0))
       << "driver bad crc " << w.driver.get("bad crc") << " vs injected " << w.emulator.get("injected bad crc")
-      << "; driver garbage " << w.driver.get("garbage bytes") << " vs injected " << w.emulator.get("injected garbage bytes");
-  EXPECT_EQ(w.driver.num("missed frames"), w.emulator.num("injected bad crc"));
+      << "; driver garbage " << w.driver.get("garbage bytes") << " vs injected " << w.emulator.get("injected garbage bytes")
+      << "; missed frames " << w.driver.get("missed frames");
   EXPECT_EQ(w.driver.num("truncated"), 0.0);
   EXPECT_EQ(w.driver.num("oversized"), 0.0);
   EXPECT_EQ(w.driver.num("link losses"), losses0);

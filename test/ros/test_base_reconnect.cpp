@@ -45,7 +45,7 @@ TEST_F(BaseReconnect, SilentBaseIsReportedAndRecovered) {
   ASSERT_TRUE(waitFor([&] { return !w_.connected(); }, 3.0));
   EXPECT_NE(w_.driver.get("last error").find("silent"), std::string::npos) << w_.driver.get("last error");
   EXPECT_EQ(w_.driver.num("link losses"), losses0 + 1);
-  EXPECT_EQ(w_.emulator.get("watchdog stopped"), "True");
+  EXPECT_TRUE(waitFor([&] { return w_.emulator.get("watchdog stopped") == "True"; }, 2.0));
   ASSERT_TRUE(w_.call("/yamabico_base_emulator/set_silent", false));
   ASSERT_TRUE(waitFor([&] { return w_.connected(); }, 5.0)) << w_.driver.message;
   ASSERT_TRUE(waitFor([&] { return w_.motorsAre(1, 1); }, 2.0));
