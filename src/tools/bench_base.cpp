@@ -243,6 +243,7 @@ int run(int argc, char** argv) {
   std::mutex m;
   std::map<uint16_t, Clock::time_point> sonar_sent;
   std::vector<double> sensor_ms;
+  int sonar_frames = 0;
   ros::Subscriber sub = nh.subscribe<SonarArray>(
       "sonar", 100,
       [&](const SonarArray::ConstPtr& msg) {
@@ -295,9 +296,9 @@ int run(int argc, char** argv) {
     // Every other period also a sensor frame, written right away (tags 1..899 mm cycle).
     if (k % 2 == 0) {
       const auto tag = static_cast<uint16_t>(1 + (k / 2) % 899);
-      const Clock::time_point t = base.sendSonar(tag);
-      std::lock_guard<std::mutex> lock(m);
-      sonar_sent[tag] = t;
+      std::lock_guard<std::mutex> lock(m);  // held while writing: the answer may come back at once
+      sonar_sent[tag] = base.sendSonar(tag);
+      ++sonar_frames;
     }
     cmd.header.stamp = ros::Time::now();
     const Clock::time_point t0 = Clock::now();
@@ -327,6 +328,8 @@ int run(int argc, char** argv) {
   out["command_lost"] = lost;
   std::lock_guard<std::mutex> lock(m);
   out["sensor_to_topic"] = summary(sensor_ms);
+  out["sensor_frames"] = sonar_frames;
+  out["sensor_lost"] = sonar_frames - static_cast<int>(sensor_ms.size());
   // 10 bit times per byte (8N1): the serial line's own share on real hardware.
   out["wire_ms"] = {{"wheel_cmd_frame", std::round(11 * 10.0 / baud * 1e6) / 1000.0},
                     {"sonar_frame", std::round(36 * 10.0 / baud * 1e6) / 1000.0}};
