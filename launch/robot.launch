@@ -64,8 +64,8 @@
   </include>
 
   <!-- The camera: a maintained driver (image_pipeline's image_publisher) on the robot. -->
-  <node unless="$(arg emulate)" pkg="image_publisher" type="image_publisher" name="camera" output="$(arg output)">
-    <param name="filename" value="$(arg camera_device)"/>
+  <node unless="$(arg emulate)" pkg="image_publisher" type="image_publisher" name="camera" output="$(arg output)"
+        args="$(arg camera_device)">
     <param name="publish_rate" value="$(arg camera_rate)"/>
     <param name="frame_id" value="camera_optical_frame"/>
   </node>
