@@ -37,6 +37,7 @@
   <depend>rosbag_storage</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>image_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>roslaunch</exec_depend>
 

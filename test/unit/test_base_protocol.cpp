@@ -224,15 +224,6 @@ TEST(BaseProtocol, TypeNames) {
   EXPECT_STREQ(errorCodeName(4), "NOT_READY");
 }
 
-// Run with --gtest_also_run_disabled_tests to print the examples for the document.
-TEST(BaseProtocol, DISABLED_PrintExamples) {
-  for (const Example& e : examples()) {
-    std::vector<uint8_t> b;
-    e.make(b);
-    std::cout << e.name << ": " << hex(b) << "\n";
-  }
-}
-
 TEST(BaseProtocol, DocumentExamplesAreTheseMessagesAndCheck) {
   const std::string doc = readDoc();
   ASSERT_FALSE(doc.empty()) << "docs/PROTOCOL.md not found under " << YAMABICO_SOURCE_DIR;
