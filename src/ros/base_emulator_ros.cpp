@@ -248,17 +248,8 @@ bool BaseEmulatorRos::onResetRandom(ResetRandom::Request& req, ResetRandom::Resp
 
 bool BaseEmulatorRos::onSetScenario(SetScenario::Request& req, SetScenario::Response& res) {
   sim::Scenario s;
-  try {
-    s = fromMsg(req.scenario);
-  } catch (const std::exception& e) {
+  if (!scenarioFromRequest(req.scenario, sim_cfg_, s, res.message)) {
     res.success = false;
-    res.message = e.what();
-    return true;
-  }
-  const std::string err = sim::validateScenario(s, sim_cfg_);
-  if (!err.empty()) {
-    res.success = false;
-    res.message = "scenario refused: " + err;
     return true;
   }
   std::lock_guard<std::mutex> lock(mutex_);

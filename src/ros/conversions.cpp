@@ -1,6 +1,7 @@
 #include "yamabico_rl/ros/conversions.h"
 
 #include "yamabico_rl/ros/names.h"
+#include "yamabico_rl/sim/scenario.h"
 
 namespace yamabico_rl {
 
@@ -32,6 +33,21 @@ sim::Scenario fromMsg(const Scenario& m) {
   s.obstacle.width = m.obstacle_width;
   s.obstacle.height = s.obstacle.shape == sim::Obstacle::Shape::Cylinder ? m.obstacle_width : m.obstacle_height;
   return s;
+}
+
+bool scenarioFromRequest(const Scenario& m, const sim::SimConfig& config, sim::Scenario& out, std::string& error) {
+  try {
+    out = fromMsg(m);
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
+  const std::string err = sim::validateScenario(out, config);
+  if (!err.empty()) {
+    error = "scenario refused: " + err;
+    return false;
+  }
+  return true;
 }
 
 sensor_msgs::CameraInfo cameraInfo(const sim::CameraIntrinsics& k, const std_msgs::Header& header) {

@@ -305,17 +305,8 @@ bool SimRos::onResetRandom(ResetRandom::Request& req, ResetRandom::Response& res
 
 bool SimRos::onSetScenario(SetScenario::Request& req, SetScenario::Response& res) {
   sim::Scenario s;
-  try {
-    s = fromMsg(req.scenario);
-  } catch (const std::exception& e) {
+  if (!scenarioFromRequest(req.scenario, sim_cfg_, s, res.message)) {
     res.success = false;
-    res.message = e.what();
-    return true;
-  }
-  const std::string err = sim::validateScenario(s, sim_cfg_);
-  if (!err.empty()) {
-    res.success = false;
-    res.message = "scenario refused: " + err;
     ROS_WARN("yamabico_sim: %s", res.message.c_str());
     return true;
   }

@@ -19,6 +19,12 @@ Scenario toMsg(const sim::Scenario& s);
 /** @brief Throws std::invalid_argument on an unknown obstacle shape. */
 sim::Scenario fromMsg(const Scenario& m);
 
+/**
+ * @brief A scenario from a service request, checked: returns false with `error` saying why when the
+ * shape is unknown or the scenario overlaps or leaves the field (the ~set_scenario services).
+ */
+bool scenarioFromRequest(const Scenario& m, const sim::SimConfig& config, sim::Scenario& out, std::string& error);
+
 /** @brief Pinhole camera info (no distortion) for the simulator's camera. */
 sensor_msgs::CameraInfo cameraInfo(const sim::CameraIntrinsics& k, const std_msgs::Header& header);
 
