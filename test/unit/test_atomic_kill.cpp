@@ -1,0 +1,244 @@
+// kill -9 during a save (issue 7, faults): a child process saves a policy directory
+// (learning::savePolicy) and a Kohonen map file (sonar::saveSomMap) in a loop, alternating two
+// contents A and B; the parent SIGKILLs it at seeded random moments. After every kill both load, and
+// each gives exactly A or B (the table with its own map, never a mixture, never a corrupt file);
+// the temporary files the killed saves leave behind do not disturb a later load or save.
+// Also: corrupt policy and map files are refused with a message naming the file.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+
+#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/q_table.h"
+#include "yamabico_rl/sonar/som_file.h"
+
+using namespace yamabico_rl;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kVision = 11;
+constexpr int kKills = 50;
+constexpr unsigned kSeed = 20261215;
+
+struct TempDir {
+  std::string path;
+  TempDir() {
+    char name[] = "/tmp/yamabico_atomic_kill_XXXXXX";
+    path = mkdtemp(name);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+struct Content {
+  learning::QTable q{1, 1};
+  sonar::KohonenMap map{1, 1, sonar::Topology::kRectangular, 7, 2.5};
+  std::string config;
+};
+
+/** A 12x8 map (the shipped size) and its 11 x 224 x 9 table, all drawn from @p seed. */
+Content makeContent(unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Content c;
+  c.map = sonar::KohonenMap(12, 8, sonar::Topology::kRectangular, 7, 2.5);
+  Eigen::MatrixXd w(96, 7);
+  for (int i = 0; i < w.rows(); ++i)
+    for (int j = 0; j < w.cols(); ++j) w(i, j) = u(rng);
+  c.map.setWeights(w);
+  c.q = learning::QTable(kVision * (96 + 128), learning::kNumActions);
+  for (double& v : c.q.values()) v = u(rng) - 0.5;
+  c.config = "content: " + std::to_string(seed) + "\n";
+  return c;
+}
+
+void saveBoth(const std::string& dir, const Content& c) {
+  learning::savePolicy(dir + "/policy", c.q, c.map, kVision, c.config, "{}\n");
+  sonar::saveSomMap(dir + "/map.som", c.map);
+}
+
+int countTemporaries(const std::string& dir) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) ++n;
+  }
+  return n;
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+void writeRaw(const std::string& path, const std::string& bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << bytes;
+}
+
+}  // namespace
+
+TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
+  TempDir tmp;
+  const Content a = makeContent(1), b = makeContent(2);
+  ASSERT_FALSE(a.q == b.q);
+  ASSERT_FALSE(a.map == b.map);
+  saveBoth(tmp.path, a);  // something to load even if the first kill comes before the first save
+
+  // How long one save of both takes here, so that the kill moments cover whole cycles.
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4; ++i) saveBoth(tmp.path, i % 2 ? a : b);
+  saveBoth(tmp.path, a);
+  const double cycle_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 5.0;
+  std::printf("one save of the policy and the map: %.0f us\n", cycle_us);
+
+  std::mt19937 rng(kSeed);
+  std::uniform_real_distribution<double> moment(0.0, 3.0 * cycle_us);
+  int seen_a = 0, seen_b = 0, config_mismatches = 0, max_tmp = 0;
+  long long completed = 0;
+  for (int k = 0; k < kKills; ++k) {
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {  // the child: save A, B, A, ... until killed; one byte on the pipe per finished save
+      close(fds[0]);
+      const char go = 'g';
+      if (write(fds[1], &go, 1) != 1) _exit(3);
+      for (long i = 0;; ++i) {
+        try {
+          saveBoth(tmp.path, (i + k) % 2 ? b : a);
+        } catch (...) {
+          _exit(2);
+        }
+        const char done = 's';
+        if (write(fds[1], &done, 1) != 1) _exit(3);
+      }
+    }
+    close(fds[1]);
+    char c;
+    ASSERT_EQ(read(fds[0], &c, 1), 1) << "the child did not start";
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(moment(rng))));
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+        << "the child ended by itself (status " << status << "): a save failed";
+    fcntl(fds[0], F_SETFL, O_NONBLOCK);
+    while (read(fds[0], &c, 1) == 1) completed += c == 's';
+    close(fds[0]);
+
+    // Both load, and each is exactly A or B.
+    learning::Policy p;
+    try {
+      p = learning::loadPolicy(tmp.path + "/policy", {kVision, 96 + 128});
+    } catch (const std::exception& e) {
+      FAIL() << "kill " << k << ": the policy does not load: " << e.what();
+    }
+    const bool is_a = p.q == a.q, is_b = p.q == b.q;
+    ASSERT_TRUE(is_a || is_b) << "kill " << k << ": the table is neither A nor B";
+    ASSERT_TRUE(p.map == (is_a ? a.map : b.map)) << "kill " << k << ": the table came with the other content's map";
+    (is_a ? seen_a : seen_b)++;
+    config_mismatches += p.config_yaml != (is_a ? a.config : b.config);
+    sonar::KohonenMap m{1, 1, sonar::Topology::kRectangular, 7, 2.5};
+    try {
+      m = sonar::loadSomMap(tmp.path + "/map.som");
+    } catch (const std::exception& e) {
+      FAIL() << "kill " << k << ": the map file does not load: " << e.what();
+    }
+    ASSERT_TRUE(m == a.map || m == b.map) << "kill " << k << ": the map file is neither A's nor B's";
+    max_tmp = std::max(max_tmp, countTemporaries(tmp.path));
+  }
+  std::printf("%d kills: policy A %d times, B %d times; %lld saves completed; config.yaml of the other save %d "
+              "times; up to %d leftover temporary files\n",
+              kKills, seen_a, seen_b, completed, config_mismatches, max_tmp);
+  // The kills fell across the alternation (else the test would not test anything).
+  EXPECT_GT(completed, 0);
+  EXPECT_GT(seen_a, 0);
+  EXPECT_GT(seen_b, 0);
+
+  // The leftovers do not disturb a later save and load.
+  saveBoth(tmp.path, b);
+  const learning::Policy p = learning::loadPolicy(tmp.path + "/policy", {kVision, 96 + 128});
+  EXPECT_TRUE(p.q == b.q);
+  EXPECT_TRUE(p.map == b.map);
+  EXPECT_TRUE(sonar::loadSomMap(tmp.path + "/map.som") == b.map);
+  int maps = 0;
+  for (const auto& e : fs::directory_iterator(tmp.path + "/policy")) {
+    const std::string n = e.path().filename().string();
+    maps += n.rfind("som_", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".map") == 0;
+  }
+  EXPECT_EQ(maps, 1) << "the policy directory keeps exactly the map its table names";
+}
+
+// What test_learning and test_kohonen_io do not cover yet: the message names the file for every kind
+// of damage (empty, binary garbage, cut anywhere, a missing map).
+TEST(AtomicKill, CorruptFilesAreRefusedNamingTheFile) {
+  TempDir tmp;
+  const Content a = makeContent(3);
+  const std::string dir = tmp.path + "/policy";
+  learning::savePolicy(dir, a.q, a.map, kVision, a.config, "{}\n");
+  const std::string table = dir + "/q_table.txt";
+  const std::string good = readAll(table);
+  auto policyError = [&]() -> std::string {
+    try {
+      learning::loadPolicy(dir, {kVision, 96 + 128});
+    } catch (const learning::PolicyError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::mt19937 rng(kSeed);
+  std::string garbage(4096, '\0');
+  for (char& c : garbage) c = static_cast<char>(rng());
+  std::uniform_int_distribution<std::size_t> cut(1, good.size() - 2);
+  std::vector<std::string> damaged = {"", garbage, good.substr(0, good.find("values")), good.substr(0, good.size() - 5)};
+  for (int i = 0; i < 20; ++i) damaged.push_back(good.substr(0, cut(rng)));
+  for (const std::string& d : damaged) {
+    writeRaw(table, d);
+    const std::string err = policyError();
+    EXPECT_NE(err.find(table), std::string::npos) << "cut to " << d.size() << " bytes: '" << err << "'";
+  }
+  writeRaw(table, good);
+  EXPECT_EQ(policyError(), "");
+  // The table's map deleted, or cut.
+  const std::string map_name = good.substr(good.find("map ") + 4, good.find(".map") + 4 - good.find("map ") - 4);
+  const std::string map_path = dir + "/" + map_name;
+  const std::string map_text = readAll(map_path);
+  writeRaw(map_path, map_text.substr(0, map_text.size() / 3));
+  EXPECT_NE(policyError().find(map_name), std::string::npos) << policyError();
+  fs::remove(map_path);
+  EXPECT_NE(policyError().find(map_name), std::string::npos) << policyError();
+
+  // A map file: empty, garbage, cut anywhere.
+  const std::string som = tmp.path + "/map.som";
+  sonar::saveSomMap(som, a.map);
+  const std::string som_good = readAll(som);
+  std::uniform_int_distribution<std::size_t> som_cut(1, som_good.size() - 2);
+  std::vector<std::string> som_damaged = {"", garbage};
+  for (int i = 0; i < 20; ++i) som_damaged.push_back(som_good.substr(0, som_cut(rng)));
+  for (const std::string& d : som_damaged) {
+    writeRaw(som, d);
+    try {
+      sonar::loadSomMap(som);
+      ADD_FAILURE() << "accepted a map cut to " << d.size() << " bytes";
+    } catch (const sonar::SomFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(som), std::string::npos) << e.what();
+    }
+  }
+}
