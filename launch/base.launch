@@ -8,9 +8,11 @@
   <arg name="config" default="$(find yamabico_rl)/config/base.yaml" doc="the driver's parameters"/>
   <arg name="publish_tf" default="true" doc="publish odom -> base_link (the odometry authority)"/>
   <arg name="output" default="screen"/>
-  <arg name="required" default="false" doc="end the whole launch when the driver ends"/>
+  <arg name="required" default="false" doc="end the whole launch when the driver ends (not with respawn)"/>
+  <arg name="respawn" default="false" doc="restart the driver when it dies"/>
 
-  <node pkg="yamabico_rl" type="yamabico_base" name="yamabico_base" output="$(arg output)" required="$(arg required)">
+  <node pkg="yamabico_rl" type="yamabico_base" name="yamabico_base" output="$(arg output)"
+        respawn="$(arg respawn)" required="$(eval arg('required') and not arg('respawn'))">
     <rosparam command="load" file="$(arg config)"/>
     <param name="port" value="$(arg port)"/>
     <param name="baud" value="$(arg baud)"/>

@@ -4,7 +4,9 @@
      a policy or from zero), and q_policy/status, q_policy/marker, /diagnostics.
      Parameters: config/policy.yaml; in learn mode also config/train.yaml (seed, max_episodes, window,
      target_success, learning/...). Topics and ordering rules: include/yamabico_rl/ros/policy_ros.h.
-     On hardware, remap `episode` to the node that reports success (and set sync_tolerance). -->
+     On hardware, remap `episode` to the node that reports success (and set sync_tolerance).
+     respawn:=true restarts the node when it dies; in learn mode the restarted node resumes from the
+     table it last saved in save_dir (scripts/q_policy_resume; saved every save_period seconds). -->
 <launch>
   <arg name="mode" default="execute" doc="execute (greedy) or learn"/>
   <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory; empty: learn from zero"/>
@@ -16,9 +18,14 @@
   <arg name="train_config" default="$(find yamabico_rl)/config/train.yaml" doc="learn mode: the learning parameters"/>
   <arg name="tracker_config" default="$(find yamabico_rl)/config/tracker.yaml" doc="the tracker's parameters (lost side)"/>
   <arg name="output" default="screen"/>
-  <arg name="required" default="false" doc="end the whole launch when the node ends (learn: when done)"/>
+  <arg name="required" default="false" doc="end the whole launch when the node ends (learn: when done; not with respawn)"/>
+  <arg name="respawn" default="false" doc="restart the node when it dies; learn mode: from the table last saved in save_dir"/>
+  <arg name="respawn_delay" default="0" doc="[s] wait this long before restarting the node"/>
+  <arg name="save_period" default="" doc="learn mode: [s] between saves (empty: config's save_period)"/>
 
-  <node pkg="yamabico_rl" type="q_policy" name="q_policy" output="$(arg output)" required="$(arg required)">
+  <node pkg="yamabico_rl" type="q_policy" name="q_policy" output="$(arg output)"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" required="$(eval arg('required') and not arg('respawn'))"
+        launch-prefix="$(eval (find('yamabico_rl') + '/scripts/q_policy_resume ' + save_dir) if (respawn and mode == 'learn' and save_dir != '') else '')">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam if="$(eval mode == 'learn')" command="load" file="$(arg train_config)"/>
     <!-- the simulator node draws full-task scenarios: easy missions are the in-process trainer's -->
@@ -27,6 +34,7 @@
     <param name="policy" value="$(arg policy)"/>
     <param name="map_file" value="$(arg map)"/>
     <param name="save_dir" value="$(arg save_dir)"/>
+    <param if="$(eval save_period != '')" name="save_period" value="$(arg save_period)"/>
     <param name="seed" value="$(arg seed)"/>
     <param if="$(eval max_episodes != 0)" name="max_episodes" value="$(arg max_episodes)"/>
     <param name="tracker_config" value="$(arg tracker_config)"/>
