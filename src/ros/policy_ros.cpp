@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -9,6 +10,8 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
 #include <visualization_msgs/Marker.h>
 
 #include "yamabico_rl/PolicyStatus.h"
@@ -67,6 +70,11 @@ AgentStep PolicyAgent::makeStep(AgentStep::Role role, const ros::Time& t, int st
 std::vector<AgentStep> PolicyAgent::addVision(const VisionInput& v) {
   std::vector<AgentStep> out;
   if (c_.sync_tolerance > 0.0) {
+    if (!newest_vision_.isZero() && v.stamp < newest_vision_) {  // out of order: an older frame than one already seen
+      ++counters_.out_of_order;
+      return out;
+    }
+    newest_vision_ = v.stamp;
     pending_vision_.assign(1, v);
   } else {
     if (any_released_ && v.stamp < released_stamp_) {
@@ -85,6 +93,11 @@ std::vector<AgentStep> PolicyAgent::addSonar(const SonarInput& s) {
     throw std::out_of_range("sonar state " + std::to_string(s.state) + " outside 0.." + std::to_string(space_.sonarStates() - 1));
   }
   if (c_.sync_tolerance > 0.0) {
+    if (!newest_sonar_.isZero() && s.stamp < newest_sonar_) {
+      ++counters_.out_of_order;
+      return out;
+    }
+    newest_sonar_ = s.stamp;
     pending_sonar_.assign(1, s);
   } else {
     if (any_released_ && s.stamp < released_stamp_) {
@@ -130,6 +143,25 @@ std::vector<AgentStep> PolicyAgent::addEpisode(const EpisodeInput& e) {
   return out;
 }
 
+void PolicyAgent::restartPairing() {
+  slots_.clear();
+  events_.clear();
+  any_released_ = false;
+  released_stamp_ = ros::Time();
+  released_at_stamp_ = 0;
+  released_as_ordinary_ = false;
+  pending_vision_.clear();
+  pending_sonar_.clear();
+  newest_vision_ = newest_sonar_ = ros::Time();
+  approx_end_pending_ = false;
+  decision_.active = false;  // the episode in progress is abandoned without an update
+  undo_ = Undo();
+  recovering_ = false;
+  episode_started_ = false;
+  memory_.reset();
+  ++counters_.clock_jumps;
+}
+
 // --- pairing ----------------------------------------------------------------------------------------------
 
 void PolicyAgent::pump(std::vector<AgentStep>& out) {
@@ -150,6 +182,9 @@ void PolicyAgent::pump(std::vector<AgentStep>& out) {
     if (approx_end_pending_) memory_.reset();
     const int vis = visionState(v);
     AgentStep st = makeStep(AgentStep::Role::kDecide, t, space_.index(vis, s.state), vis, s);
+    st.vision_stamp = v.stamp;
+    any_released_ = true;
+    released_stamp_ = t;
     ++counters_.states;
     if (approx_end_pending_) {
       approx_end_pending_ = false;
@@ -208,6 +243,7 @@ void PolicyAgent::release(const ros::Time& t, size_t k, const VisionInput& v, co
   if (boundary && k == 1) memory_.reset();
   const int vis = visionState(v);
   AgentStep st = makeStep(role, t, space_.index(vis, s.state), vis, s);
+  st.vision_stamp = v.stamp;
   if (role == AgentStep::Role::kRepeat) {
     ++counters_.repeats;
     st.action = done_ ? -1 : last_action_;
@@ -502,6 +538,9 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
     throw ParamError(pname("resend_after") + " must be > 0 with exact stamps (a repeated stamp would double the command)");
   }
   if (!(cfg_.max_rate > cfg_.min_rate)) throw ParamError(pname("max_rate") + " must be greater than min_rate");
+  if (cfg_.on_missing_state != "stop" && cfg_.on_missing_state != "hold") {
+    throw ParamError(pname("on_missing_state") + " = '" + cfg_.on_missing_state + "' must be 'stop' or 'hold'");
+  }
 
   // The map: the policy's, which the quantizer must run too; or the given file for a fresh table.
   if (have_policy) {
@@ -575,7 +614,16 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
       diagnostic_updater::FrequencyStatusParam(&freq_min_, &freq_max_, 0.1, 10), "state rate");
   updater_.add(*state_rate_);
   updater_.add("q_policy", this, &PolicyRos::diagnose);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    checkClock();
+    updater_.force_update();
+  });
+  latency_ring_.reserve(static_cast<size_t>(cfg_.latency_window));
+  if (cfg_.sync_tolerance > 0.0 && cfg_.control_period > 0.0) {
+    deadline_timer_ = nh_.createWallTimer(ros::WallDuration(cfg_.control_period), &PolicyRos::onDeadlineTimer, this);
+    ROS_INFO("q_policy: a fresh state is due every %.3f s; without one: %s", cfg_.control_period,
+             cfg_.on_missing_state.c_str());
+  }
   if (learn && cfg_.save_period > 0.0) {
     save_timer_ = nh_.createWallTimer(ros::WallDuration(cfg_.save_period), [this](const ros::WallTimerEvent&) {
       if (agent_->dirty()) save();
@@ -587,10 +635,58 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
            learn ? (", saving to '" + cfg_.save_dir + "'").c_str() : "");
 }
 
-PolicyRos::~PolicyRos() = default;
+PolicyRos::~PolicyRos() {
+  if (missed_periods_ > 0) {
+    ROS_INFO("q_policy: %llu control periods without a fresh state (%llu stopped, %llu held)",
+             static_cast<unsigned long long>(missed_periods_), static_cast<unsigned long long>(stopped_periods_),
+             static_cast<unsigned long long>(held_periods_));
+  }
+}
+
+void PolicyRos::checkClock() {
+  if (!ros::Time::isSimTime() || finished_ || failed_) return;
+  const ros::Time now = ros::Time::now();
+  if (now.isZero()) return;  // no clock yet
+  const ros::Time high = clock_high_;
+  clock_high_ = now;
+  if (high.isZero() || now + ros::Duration(cfg_.clock_jump_threshold) >= high) {
+    if (now < high) clock_high_ = high;
+    return;
+  }
+  agent_->restartPairing();
+  ROS_WARN("q_policy: the clock jumped back from %.3f to %.3f s (a restarted simulator?): pairing restarted, the "
+           "episode in progress abandoned (clock jumps: %llu)", high.toSec(), now.toSec(),
+           static_cast<unsigned long long>(agent_->counters().clock_jumps));
+  last_cmd_stamp_ = ros::Time();
+  last_fresh_wall_ = ros::WallTime();
+  missed_in_row_ = 0;
+}
+
+void PolicyRos::onDeadlineTimer(const ros::WallTimerEvent&) {
+  if (finished_ || failed_ || last_fresh_wall_.isZero()) return;  // no deadline before the first state
+  const ros::WallTime now = ros::WallTime::now();
+  if ((now - last_fresh_wall_).toSec() < 1.5 * cfg_.control_period) return;
+  ++missed_periods_;
+  ++missed_in_row_;
+  const bool hold = cfg_.on_missing_state == "hold" && last_action_ >= 0 &&
+                    (cfg_.max_hold_periods == 0 || missed_in_row_ <= static_cast<uint64_t>(cfg_.max_hold_periods));
+  if (hold) {
+    ++held_periods_;
+    const sim::WheelLevels l = learning::actionLevels(last_action_);
+    publishLevels(l.left, l.right, last_cmd_stamp_);
+  } else {
+    ++stopped_periods_;
+    publishLevels(0, 0, ros::Time::now());
+  }
+  ROS_WARN_THROTTLE(1.0, "q_policy: no fresh state for %.0f ms: %s (missed periods %llu: %llu stopped, %llu held)",
+                    1e3 * (now - last_fresh_wall_).toSec(), hold ? "holding the last command" : "stopping",
+                    static_cast<unsigned long long>(missed_periods_), static_cast<unsigned long long>(stopped_periods_),
+                    static_cast<unsigned long long>(held_periods_));
+}
 
 void PolicyRos::onObservation(const TargetObservation::ConstPtr& msg) {
   if (finished_ || failed_) return;
+  checkClock();
   last_input_wall_ = ros::WallTime::now();
   if (!vision::validState(msg->state)) {
     ROS_WARN_THROTTLE(1.0, "q_policy: dropped a target observation with vision state %d (0..10 expected)", msg->state);
@@ -607,6 +703,7 @@ void PolicyRos::onObservation(const TargetObservation::ConstPtr& msg) {
 
 void PolicyRos::onSonarState(const SonarState::ConstPtr& msg) {
   if (finished_ || failed_) return;
+  checkClock();
   last_input_wall_ = ros::WallTime::now();
   if (msg->state_count != sonar_states_) {
     ROS_FATAL("q_policy: the sonar_quantizer's map gives %u sonar states, this policy has %d (a %d-node map): run the "
@@ -629,6 +726,7 @@ void PolicyRos::onSonarState(const SonarState::ConstPtr& msg) {
 
 void PolicyRos::onEpisode(const EpisodeEvent::ConstPtr& msg) {
   if (finished_ || failed_) return;
+  checkClock();
   if (msg->outcome > static_cast<uint8_t>(sim::Outcome::Reset)) {
     ROS_WARN_THROTTLE(1.0, "q_policy: dropped an episode event with outcome %u", msg->outcome);
     return;
@@ -654,7 +752,7 @@ void PolicyRos::handle(const std::vector<AgentStep>& steps) {
     switch (st.role) {
       case AgentStep::Role::kDecide:
       case AgentStep::Role::kHold:
-        publishCommand(st.action, st.stamp);
+        publishCommand(st.action, st.stamp, st.vision_stamp);
         break;
       case AgentStep::Role::kRepeat:
         if (st.action >= 0 && st.stamp == last_cmd_stamp_ &&
@@ -683,6 +781,10 @@ void PolicyRos::handle(const std::vector<AgentStep>& steps) {
       row.wall_s = (ros::WallTime::now() - start_wall_).toSec();
       curve_.push_back(row);
     }
+    if (st.role != AgentStep::Role::kRepeat) {  // a fresh state (also while done or recovering)
+      last_fresh_wall_ = ros::WallTime::now();
+      missed_in_row_ = 0;
+    }
     if (st.role != AgentStep::Role::kRepeat && st.role != AgentStep::Role::kIdle) {
       state_rate_->tick();
       publishStatus(st);
@@ -691,14 +793,28 @@ void PolicyRos::handle(const std::vector<AgentStep>& steps) {
   if (agent_->done() && !finished_) finish();
 }
 
-void PolicyRos::publishCommand(int action, const ros::Time& stamp) {
-  const sim::WheelLevels levels = learning::actionLevels(action);
+void PolicyRos::publishLevels(int left, int right, const ros::Time& stamp) {
   WheelCommand cmd;
   cmd.header.stamp = stamp;
   cmd.header.frame_id = names::kBaseFrame;
-  cmd.left = static_cast<int8_t>(levels.left);
-  cmd.right = static_cast<int8_t>(levels.right);
+  cmd.left = static_cast<int8_t>(left);
+  cmd.right = static_cast<int8_t>(right);
   cmd_pub_.publish(cmd);
+}
+
+void PolicyRos::publishCommand(int action, const ros::Time& stamp, const ros::Time& camera_stamp) {
+  const sim::WheelLevels levels = learning::actionLevels(action);
+  publishLevels(levels.left, levels.right, stamp);
+  if (!camera_stamp.isZero() && !ros::Time::isSimTime()) {  // wall clock: the camera frame's age at publication
+    const double age = (ros::Time::now() - camera_stamp).toSec();
+    if (latency_ring_.size() < static_cast<size_t>(cfg_.latency_window)) {
+      latency_ring_.push_back(age);
+    } else {
+      latency_ring_[latency_next_] = age;
+      latency_next_ = (latency_next_ + 1) % latency_ring_.size();
+    }
+    ++latency_samples_;
+  }
   last_action_ = action;
   last_cmd_stamp_ = stamp;
   last_cmd_wall_ = ros::WallTime::now();
@@ -844,6 +960,9 @@ void PolicyRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "stopped: the quantizer's map does not fit the policy");
   } else if (c.late_events > diag_late_) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "episode events arrived after their terminal state");
+  } else if (missed_periods_ > diag_missed_) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                 "control periods without a fresh state (" + cfg_.on_missing_state + ")");
   } else if (finished_) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "done");
   } else if (window_commands_ == 0) {
@@ -852,6 +971,7 @@ void PolicyRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, cfg_.mode == "learn" ? "learning" : "executing");
   }
   diag_late_ = c.late_events;
+  diag_missed_ = missed_periods_;
   const double n = std::max<double>(1.0, static_cast<double>(window_commands_));
   stat.add("mode", cfg_.mode);
   stat.add("episode in progress", agent_->episode());
@@ -875,8 +995,56 @@ void PolicyRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("late episode events", c.late_events);
   stat.add("stale or unpaired messages", c.stale_messages);
   stat.add("lost-side disagreements with the tracker", c.lost_side_disagreements);
+  stat.add("out-of-order messages (dropped)", c.out_of_order);
+  stat.add("clock jumps back (pairing restarted)", c.clock_jumps);
+  // Camera frame stamp -> publication of the wheel command it caused, wall clock (real time only).
+  double p50 = 0.0, p99 = 0.0, pmax = 0.0;
+  if (!latency_ring_.empty()) {
+    std::vector<double> v = latency_ring_;
+    std::sort(v.begin(), v.end());
+    auto pct = [&](double q) { return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1)]; };
+    p50 = pct(0.50);
+    p99 = pct(0.99);
+    pmax = v.back();
+  }
+  stat.add("latency camera stamp -> command p50 [ms]", 1e3 * p50);
+  stat.add("latency camera stamp -> command p99 [ms]", 1e3 * p99);
+  stat.add("latency camera stamp -> command max [ms] (window)", 1e3 * pmax);
+  stat.add("latency window [commands]", latency_ring_.size());
+  stat.add("latency samples total", latency_samples_);
+  stat.add("deadline: control period [s]", cfg_.sync_tolerance > 0.0 ? cfg_.control_period : 0.0);
+  stat.add("deadline: on missing state", cfg_.on_missing_state);
+  stat.add("deadline: periods without a fresh state", missed_periods_);
+  stat.add("deadline: periods stopped", stopped_periods_);
+  stat.add("deadline: periods held", held_periods_);
   window_commands_ = 0;
   latency_sum_ = latency_max_ = processing_sum_ = processing_max_ = 0.0;
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// Nodelet: the same wrapper inside a nodelet manager (with the simulator, tracker and quantizer:
+// launch/sim_nodelets.launch). Its callbacks run one at a time (the nodelet's own queue). In learn
+// mode the table is saved when the nodelet is unloaded; shutdown_when_done and a quantizer with
+// another map end the whole manager, as they end the node.
+
+class QPolicyNodelet : public nodelet::Nodelet {
+ public:
+  ~QPolicyNodelet() override {
+    if (impl_) impl_->save();
+  }
+
+ private:
+  void onInit() override {
+    try {
+      impl_ = std::make_unique<PolicyRos>(getNodeHandle(), getPrivateNodeHandle());
+    } catch (const std::exception& e) {
+      NODELET_FATAL("q_policy: %s", e.what());
+      throw;
+    }
+  }
+  std::unique_ptr<PolicyRos> impl_;
+};
+
 }  // namespace yamabico_rl
+
+PLUGINLIB_EXPORT_CLASS(yamabico_rl::QPolicyNodelet, nodelet::Nodelet)

@@ -21,7 +21,22 @@
  *  - out `wheel_cmd` (yamabico_rl/WheelCommand), header stamp = the state's stamp (latency = now - stamp)
  *  - out `q_policy/status` (yamabico_rl/PolicyStatus) and `q_policy/marker`
  *    (visualization_msgs/Marker, a text above base_link), one per state
- *  - out `/diagnostics`: state rate, latency, episodes, success rate, ordering anomalies
+ *  - out `/diagnostics`: state rate, latency (camera stamp -> wheel command, p50 / p99 over the
+ *    last latency_window commands, wall clock, real time only), episodes, success rate, ordering
+ *    anomalies, deadline accounting
+ *
+ * Real time (sync_tolerance > 0) deadline accounting: a fresh (paired) state is due every
+ * control_period of wall time; on each period with none for 1.5 control periods the node counts a
+ * missed period and either stops the wheels (on_missing_state stop, the default: a 0/0 command
+ * stamped now) or re-sends the last command (hold, at most max_hold_periods in a row, then stop).
+ * Lockstep (sync_tolerance = 0) has no deadline: the simulator waits for the command.
+ *
+ * Faults: with real-time pairing, a half older than the last one of its topic is out of order and
+ * dropped (counted); with exact pairing, a half older than the released stamp is stale (dropped,
+ * counted). On simulated time, /clock going back by more than clock_jump_threshold (a restarted
+ * simulator; the node looks at each message and every second) restarts the pairing: the episode in
+ * progress is abandoned without an update and the new time line pairs as from the start (counted,
+ * warned). Messages of the new time line that come before the node sees the jump are stale.
  *
  * Pairing and ordering (sync_tolerance = 0, the simulator and lockstep): observations and sonar
  * states are paired by identical stamps, the k-th of each with a given stamp together (each topic
@@ -128,6 +143,11 @@ struct PolicyRosConfig {
   double min_rate = 1.0;           //!< [Hz] state rate below this is a diagnostics warning
   double max_rate = 10000.0;       //!< [Hz] state rate above this is a diagnostics warning
   double marker_height = 0.8;      //!< [m] height of the rviz text above base_link
+  double control_period = 0.2;     //!< [s] wall; real time (sync_tolerance > 0): a fresh state is due every period (0: no deadline accounting)
+  std::string on_missing_state = "stop";  //!< real time: a period without a fresh state: stop (wheels 0/0) or hold (re-send the last command)
+  int max_hold_periods = 5;        //!< hold: stop anyway after this many missed periods in a row (0: hold forever)
+  int latency_window = 1000;       //!< commands over which the latency percentiles are taken
+  double clock_jump_threshold = 0.0;  //!< [s] simulated time: /clock going back by more than this is a jump back (restart)
 
   template <class V>
   void visit(V& v) {
@@ -145,6 +165,11 @@ struct PolicyRosConfig {
     v("min_rate", min_rate, 0.0, 1e6, "[Hz] lowest healthy state rate");
     v("max_rate", max_rate, 0.0, 1e9, "[Hz] highest healthy state rate");
     v("marker_height", marker_height, -10.0, 10.0, "[m] rviz text height above base_link");
+    v("control_period", control_period, 0.0, 60.0, "[s] real time: a fresh state is due every period (0: off)");
+    v("on_missing_state", on_missing_state, 0, 0, "real time, no fresh state in a period: stop or hold");
+    v("max_hold_periods", max_hold_periods, 0, 1e6, "hold: stop after this many missed periods in a row (0: never)");
+    v("latency_window", latency_window, 1, 1e6, "commands in the latency percentile window");
+    v("clock_jump_threshold", clock_jump_threshold, 0.0, 1e6, "[s] sim time: the clock going back by more = a jump back");
   }
 };
 
@@ -185,6 +210,7 @@ struct AgentStep {
   };
   Role role = Role::kIdle;
   ros::Time stamp;
+  ros::Time vision_stamp;  //!< stamp of the observation (camera frame) of the released pair
   int action = -1;         //!< command (kDecide, kHold, kRepeat)
   int state = 0;           //!< combined state
   int vision = 0;          //!< vision state used (lost side from the agent's memory)
@@ -216,6 +242,8 @@ struct AgentCounters {
   uint64_t episodes = 0, successes = 0, collisions = 0, timeouts = 0, resets = 0;
   uint64_t late_events = 0;          //!< events that came after their terminal state was answered
   uint64_t stale_messages = 0;       //!< halves older than the released stamp, or never completed
+  uint64_t out_of_order = 0;         //!< real-time pairing: a half older than the last one of its topic (dropped)
+  uint64_t clock_jumps = 0;          //!< restarts of the pairing after the clock jumped back
   uint64_t lost_side_disagreements = 0;  //!< tracker's lost side differs from the agent's
 };
 
@@ -232,6 +260,15 @@ class PolicyAgent {
   std::vector<AgentStep> addVision(const VisionInput& v);
   std::vector<AgentStep> addSonar(const SonarInput& s);
   std::vector<AgentStep> addEpisode(const EpisodeInput& e);
+
+  /**
+   * @brief The clock jumped back (a restarted simulator's /clock): forgets every pending half, event
+   * and the decision in progress (no update), resets the lost-side memory; the messages of the new
+   * time line then pair as from the start. Counted in clock_jumps.
+   */
+  void restartPairing();
+  /** @brief Stamp of the last released pair (zero before the first). */
+  ros::Time lastReleasedStamp() const { return any_released_ ? released_stamp_ : ros::Time(); }
 
   const learning::QTable& table() const { return q_; }
   const AgentCounters& counters() const { return counters_; }
@@ -307,6 +344,7 @@ class PolicyAgent {
   std::deque<VisionInput> pending_vision_;
   std::deque<SonarInput> pending_sonar_;
   bool approx_end_pending_ = false;
+  ros::Time newest_vision_, newest_sonar_;  //!< approximate pairing: the newest half of each topic so far
 
   Decision decision_;
   Undo undo_;
@@ -354,7 +392,11 @@ class PolicyRos {
   void onSonarState(const SonarState::ConstPtr& msg);
   void onEpisode(const EpisodeEvent::ConstPtr& msg);
   void handle(const std::vector<AgentStep>& steps);
-  void publishCommand(int action, const ros::Time& stamp);
+  /** @param camera_stamp the camera frame the command answers (zero: none, no latency sample) */
+  void publishCommand(int action, const ros::Time& stamp, const ros::Time& camera_stamp = ros::Time());
+  void publishLevels(int left, int right, const ros::Time& stamp);
+  void checkClock();
+  void onDeadlineTimer(const ros::WallTimerEvent&);
   void publishStatus(const AgentStep& step);
   void finish();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -388,7 +430,7 @@ class PolicyRos {
 
   ros::Subscriber obs_sub_, sonar_sub_, episode_sub_;
   ros::Publisher cmd_pub_, status_pub_, marker_pub_;
-  ros::WallTimer save_timer_, diag_timer_;
+  ros::WallTimer save_timer_, diag_timer_, deadline_timer_;
   diagnostic_updater::Updater updater_;
   double freq_min_ = 0.0, freq_max_ = 0.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> state_rate_;
@@ -400,6 +442,15 @@ class PolicyRos {
   double latency_sum_ = 0.0, latency_max_ = 0.0, processing_sum_ = 0.0, processing_max_ = 0.0;
   uint64_t window_commands_ = 0, commands_ = 0, resends_ = 0;
   uint64_t diag_late_ = 0;
+  // Deadline accounting (real time): control periods without a fresh state and what was done then.
+  ros::WallTime last_fresh_wall_;  //!< when the last pair was released (zero: none yet)
+  ros::Time clock_high_;           //!< simulated time: the latest clock seen (a jump back restarts the pairing)
+  uint64_t missed_periods_ = 0, stopped_periods_ = 0, held_periods_ = 0, missed_in_row_ = 0;
+  uint64_t diag_missed_ = 0;
+  // Latency camera stamp -> command publication (wall clock, real time): the last latency_window samples.
+  std::vector<double> latency_ring_;
+  size_t latency_next_ = 0;
+  uint64_t latency_samples_ = 0;
   std::map<uint32_t, EpisodeRecord> records_;
   std::vector<CurveRow> curve_;
   long long decisions_at_start_ = 0;
