@@ -1,8 +1,11 @@
 #include "yamabico_rl/ros/sim_ros.h"
 
+#include <boost/make_shared.hpp>
 #include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Range.h>
@@ -89,7 +92,7 @@ SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv
   } else {
     physics_timer_ = nh_.createWallTimer(ros::WallDuration(sim_cfg_.physics_dt), &SimRos::onPhysicsTimer, this);
     sensor_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / cfg_.sensor_rate), &SimRos::onSensorTimer, this);
-    if (cfg_.publish_camera) {
+    if (cfg_.publish_camera && !sameRate()) {
       camera_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / cfg_.camera_rate), &SimRos::onCameraTimer, this);
     }
   }
@@ -206,7 +209,13 @@ void SimRos::onPhysicsTimer(const ros::WallTimerEvent&) {
   diagnostics_.update();
 }
 
-void SimRos::onSensorTimer(const ros::WallTimerEvent&) { publishSensors(stamp()); }
+bool SimRos::sameRate() const { return cfg_.publish_camera && std::abs(cfg_.camera_rate - cfg_.sensor_rate) < 1e-9; }
+
+void SimRos::onSensorTimer(const ros::WallTimerEvent&) {
+  const ros::Time t = stamp();
+  publishSensors(t);
+  if (sameRate()) publishCamera(t);  // one instant: the policy pairs sonar and camera by this stamp
+}
 void SimRos::onCameraTimer(const ros::WallTimerEvent&) { publishCamera(stamp()); }
 
 void SimRos::onKickTimer(const ros::WallTimerEvent&) {
@@ -286,7 +295,9 @@ void SimRos::publishCamera(const ros::Time& t) {
   h.stamp = t;
   h.frame_id = names::kCameraOpticalFrame;
   sensor_msgs::ImagePtr img = cv_bridge::CvImage(h, "bgr8", image_).toImageMsg();
-  camera_pub_.publish(*img, cameraInfo(world_->camera().intrinsics(), h));
+  // By shared pointer: subscribers in the same nodelet manager get this message without a copy.
+  sensor_msgs::CameraInfoPtr info = boost::make_shared<sensor_msgs::CameraInfo>(cameraInfo(world_->camera().intrinsics(), h));
+  camera_pub_.publish(img, info);
 }
 
 void SimRos::publishWorld() { markers_pub_.publish(worldMarkers(sim_cfg_, world_->scenario(), stamp())); }
@@ -329,4 +340,23 @@ void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("sim time [s]", world_->time());
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// Nodelet: the same simulator inside a nodelet manager (camera images to the tracker without a copy;
+// launch/sim_nodelets.launch). max_episodes ends the whole manager, as it ends the node.
+
+class YamabicoSimNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    try {
+      impl_ = std::make_unique<SimRos>(getNodeHandle(), getPrivateNodeHandle());
+    } catch (const std::exception& e) {
+      NODELET_FATAL("yamabico_sim: %s", e.what());
+      throw;
+    }
+  }
+  std::unique_ptr<SimRos> impl_;
+};
+
 }  // namespace yamabico_rl
+
+PLUGINLIB_EXPORT_CLASS(yamabico_rl::YamabicoSimNodelet, nodelet::Nodelet)

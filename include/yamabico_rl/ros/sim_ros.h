@@ -10,6 +10,10 @@
  * advances the clock (when no command comes for lockstep_kick seconds, the last sensors are
  * published again so a late subscriber can start the loop). At the end of an episode the episode
  * event comes first, then the terminal sensors, then (same stamp) the next episode's first sensors.
+ * In real time with camera_rate equal to sensor_rate, one timer publishes sonar, odometry and the
+ * camera image of one instant with one stamp (taken before rendering), so that the policy pairs
+ * them by stamp and the camera stamp -> command latency is that of the graph alone.
+ * Also a nodelet (yamabico_rl/YamabicoSimNodelet); images are published by shared pointer.
  */
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
@@ -67,6 +71,8 @@ class SimRos {
   void onSensorTimer(const ros::WallTimerEvent&);
   void onCameraTimer(const ros::WallTimerEvent&);
   void onKickTimer(const ros::WallTimerEvent&);
+  /** Real time: camera and sonar at the same rate are published together, with one stamp. */
+  bool sameRate() const;
   bool onResetRandom(ResetRandom::Request& req, ResetRandom::Response& res);
   bool onSetScenario(SetScenario::Request& req, SetScenario::Response& res);
 
