@@ -9,3 +9,13 @@
     <description>sonar_quantizer: Kohonen map (far zone) and 7-bit code (near zone), 224 sonar states</description>
   </class>
 </library>
+<library path="lib/libyamabico_sim_ros">
+  <class name="yamabico_rl/YamabicoSimNodelet" type="yamabico_rl::YamabicoSimNodelet" base_class_type="nodelet::Nodelet">
+    <description>yamabico_sim: the Box2D simulator (sonar, camera, odometry, episodes; real time or lockstep)</description>
+  </class>
+</library>
+<library path="lib/libyamabico_policy_ros">
+  <class name="yamabico_rl/QPolicyNodelet" type="yamabico_rl::QPolicyNodelet" base_class_type="nodelet::Nodelet">
+    <description>q_policy: vision + sonar state to wheel commands by a Q table (execute or learn)</description>
+  </class>
+</library>
