@@ -1,8 +1,11 @@
 // kill -9 during a save (issue 7, faults): a child process saves a policy directory
 // (learning::savePolicy) and a Kohonen map file (sonar::saveSomMap) in a loop, alternating two
-// contents A and B; the parent SIGKILLs it at seeded random moments. After every kill both load, and
-// each gives exactly A or B (the table with its own map, never a mixture, never a corrupt file);
+// contents A and B; the parent SIGKILLs it at seeded random moments (after 0, 1 or 2 whole saves, a
+// seeded fraction of a save's duration into the next). After every kill both load, and each gives
+// exactly A or B (the table with its own map, never a mixture, never a corrupt file);
 // the temporary files the killed saves leave behind do not disturb a later load or save.
+// (config.yaml and summary.json are written before the table, outside its commit point: the test
+// prints how often they belong to the other save, it does not require them to match.)
 // Also: corrupt policy and map files are refused with a message naming the file.
 #include <gtest/gtest.h>
 
@@ -99,19 +102,24 @@ TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
   ASSERT_FALSE(a.map == b.map);
   saveBoth(tmp.path, a);  // something to load even if the first kill comes before the first save
 
-  // How long one save of both takes here, so that the kill moments cover whole cycles.
-  const auto t0 = std::chrono::steady_clock::now();
+  // How long one save of both takes here (fsync: from a few to many ms, changing with the disk's load);
+  // the estimate follows the child's own saves below.
+  auto now = [] { return std::chrono::steady_clock::now(); };
+  auto t0 = now();
   for (int i = 0; i < 4; ++i) saveBoth(tmp.path, i % 2 ? a : b);
   saveBoth(tmp.path, a);
-  const double cycle_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 5.0;
+  double cycle_us = std::chrono::duration<double, std::micro>(now() - t0).count() / 5.0;
   std::printf("one save of the policy and the map: %.0f us\n", cycle_us);
 
+  // Each kill: after n = 0, 1 or 2 whole saves of the child, a random fraction into the next one.
   std::mt19937 rng(kSeed);
-  std::uniform_real_distribution<double> moment(0.0, 3.0 * cycle_us);
+  std::uniform_int_distribution<int> whole(0, 2);
+  std::uniform_real_distribution<double> fraction(0.0, 1.0);
   int seen_a = 0, seen_b = 0, config_mismatches = 0, max_tmp = 0;
-  long long completed = 0;
+  long long completed = 0, waited = 0;
   for (int k = 0; k < kKills; ++k) {
+    const int n = whole(rng);
+    const double f = fraction(rng);
     int fds[2];
     ASSERT_EQ(pipe(fds), 0);
     const pid_t pid = fork();
@@ -133,13 +141,22 @@ TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     close(fds[1]);
     char c;
     ASSERT_EQ(read(fds[0], &c, 1), 1) << "the child did not start";
-    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(moment(rng))));
+    t0 = now();
+    for (int j = 0; j < n; ++j) {
+      ASSERT_EQ(read(fds[0], &c, 1), 1) << "the child stopped saving";
+      const auto t = now();
+      cycle_us = 0.5 * cycle_us + 0.5 * std::chrono::duration<double, std::micro>(t - t0).count();
+      t0 = t;
+    }
+    waited += n;
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(f * cycle_us)));
     ASSERT_EQ(kill(pid, SIGKILL), 0);
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
         << "the child ended by itself (status " << status << "): a save failed";
     fcntl(fds[0], F_SETFL, O_NONBLOCK);
+    completed += n;
     while (read(fds[0], &c, 1) == 1) completed += c == 's';
     close(fds[0]);
 
@@ -168,7 +185,8 @@ TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
               "times; up to %d leftover temporary files\n",
               kKills, seen_a, seen_b, completed, config_mismatches, max_tmp);
   // The kills fell across the alternation (else the test would not test anything).
-  EXPECT_GT(completed, 0);
+  EXPECT_GE(completed, waited);
+  EXPECT_GT(waited, 0);
   EXPECT_GT(seen_a, 0);
   EXPECT_GT(seen_b, 0);
 
