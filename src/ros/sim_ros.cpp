@@ -290,13 +290,26 @@ void SimRos::publishSensors(const ros::Time& t) {
 
 void SimRos::publishCamera(const ros::Time& t) {
   if (!cfg_.publish_camera || camera_pub_.getNumSubscribers() == 0) return;
-  world_->render(image_);
+  const sim::CameraIntrinsics& k = world_->camera().intrinsics();
   std_msgs::Header h;
   h.stamp = t;
   h.frame_id = names::kCameraOpticalFrame;
-  sensor_msgs::ImagePtr img = cv_bridge::CvImage(h, "bgr8", image_).toImageMsg();
-  // By shared pointer: subscribers in the same nodelet manager get this message without a copy.
-  sensor_msgs::CameraInfoPtr info = boost::make_shared<sensor_msgs::CameraInfo>(cameraInfo(world_->camera().intrinsics(), h));
+  // Rendered straight into the message's buffer (no copy), published by shared pointer: subscribers
+  // in the same nodelet manager get this very message.
+  sensor_msgs::ImagePtr img = boost::make_shared<sensor_msgs::Image>();
+  img->header = h;
+  img->width = static_cast<uint32_t>(k.width);
+  img->height = static_cast<uint32_t>(k.height);
+  img->encoding = "bgr8";
+  img->is_bigendian = 0;
+  img->step = 3 * img->width;
+  img->data.resize(static_cast<size_t>(img->step) * img->height);
+  cv::Mat view(k.height, k.width, CV_8UC3, img->data.data(), img->step);
+  world_->render(view);
+  if (view.data != img->data.data()) {  // the renderer reallocated (another size): copy what it drew
+    img = cv_bridge::CvImage(h, "bgr8", view).toImageMsg();
+  }
+  sensor_msgs::CameraInfoPtr info = boost::make_shared<sensor_msgs::CameraInfo>(cameraInfo(k, h));
   camera_pub_.publish(img, info);
 }
 

@@ -111,7 +111,6 @@ class SimRos {
   uint32_t successes_ = 0;
   uint64_t commands_ = 0, dropped_commands_ = 0;
   sim::Pose2D odom_origin_;
-  cv::Mat image_;
   std::vector<sim::SonarReading> sonar_;
 };
 
