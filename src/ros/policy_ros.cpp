@@ -618,7 +618,7 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
     checkClock();
     updater_.force_update();
   });
-  latency_ring_.reserve(static_cast<size_t>(cfg_.latency_window));
+  latency_.size = obs_latency_.size = static_cast<size_t>(cfg_.latency_window);
   if (cfg_.sync_tolerance > 0.0 && cfg_.control_period > 0.0) {
     deadline_timer_ = nh_.createWallTimer(ros::WallDuration(cfg_.control_period), &PolicyRos::onDeadlineTimer, this);
     ROS_INFO("q_policy: a fresh state is due every %.3f s; without one: %s", cfg_.control_period,
@@ -641,6 +641,24 @@ PolicyRos::~PolicyRos() {
              static_cast<unsigned long long>(missed_periods_), static_cast<unsigned long long>(stopped_periods_),
              static_cast<unsigned long long>(held_periods_));
   }
+}
+
+void PolicyRos::LatencyWindow::add(double x) {
+  if (ring.size() < size) {
+    ring.push_back(x);
+  } else {
+    ring[next] = x;
+    next = (next + 1) % ring.size();
+  }
+  ++total;
+}
+
+double PolicyRos::LatencyWindow::percentile(double p) const {
+  if (ring.empty()) return 0.0;
+  std::vector<double> v = ring;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::max(1.0, std::ceil(p * v.size()))) - 1);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
 }
 
 void PolicyRos::checkClock() {
@@ -688,6 +706,7 @@ void PolicyRos::onObservation(const TargetObservation::ConstPtr& msg) {
   if (finished_ || failed_) return;
   checkClock();
   last_input_wall_ = ros::WallTime::now();
+  if (!ros::Time::isSimTime() && !msg->header.stamp.isZero()) obs_latency_.add((ros::Time::now() - msg->header.stamp).toSec());
   if (!vision::validState(msg->state)) {
     ROS_WARN_THROTTLE(1.0, "q_policy: dropped a target observation with vision state %d (0..10 expected)", msg->state);
     return;
@@ -806,14 +825,7 @@ void PolicyRos::publishCommand(int action, const ros::Time& stamp, const ros::Ti
   const sim::WheelLevels levels = learning::actionLevels(action);
   publishLevels(levels.left, levels.right, stamp);
   if (!camera_stamp.isZero() && !ros::Time::isSimTime()) {  // wall clock: the camera frame's age at publication
-    const double age = (ros::Time::now() - camera_stamp).toSec();
-    if (latency_ring_.size() < static_cast<size_t>(cfg_.latency_window)) {
-      latency_ring_.push_back(age);
-    } else {
-      latency_ring_[latency_next_] = age;
-      latency_next_ = (latency_next_ + 1) % latency_ring_.size();
-    }
-    ++latency_samples_;
+    latency_.add((ros::Time::now() - camera_stamp).toSec());
   }
   last_action_ = action;
   last_cmd_stamp_ = stamp;
@@ -998,20 +1010,13 @@ void PolicyRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("out-of-order messages (dropped)", c.out_of_order);
   stat.add("clock jumps back (pairing restarted)", c.clock_jumps);
   // Camera frame stamp -> publication of the wheel command it caused, wall clock (real time only).
-  double p50 = 0.0, p99 = 0.0, pmax = 0.0;
-  if (!latency_ring_.empty()) {
-    std::vector<double> v = latency_ring_;
-    std::sort(v.begin(), v.end());
-    auto pct = [&](double q) { return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1)]; };
-    p50 = pct(0.50);
-    p99 = pct(0.99);
-    pmax = v.back();
-  }
-  stat.add("latency camera stamp -> command p50 [ms]", 1e3 * p50);
-  stat.add("latency camera stamp -> command p99 [ms]", 1e3 * p99);
-  stat.add("latency camera stamp -> command max [ms] (window)", 1e3 * pmax);
-  stat.add("latency window [commands]", latency_ring_.size());
-  stat.add("latency samples total", latency_samples_);
+  stat.add("latency camera stamp -> command p50 [ms]", 1e3 * latency_.percentile(0.50));
+  stat.add("latency camera stamp -> command p99 [ms]", 1e3 * latency_.percentile(0.99));
+  stat.add("latency camera stamp -> command max [ms] (window)", 1e3 * latency_.percentile(1.0));
+  stat.add("latency window [commands]", latency_.ring.size());
+  stat.add("latency samples total", latency_.total);
+  stat.add("latency camera stamp -> observation here p50 [ms]", 1e3 * obs_latency_.percentile(0.50));
+  stat.add("latency camera stamp -> observation here p99 [ms]", 1e3 * obs_latency_.percentile(0.99));
   stat.add("deadline: control period [s]", cfg_.sync_tolerance > 0.0 ? cfg_.control_period : 0.0);
   stat.add("deadline: on missing state", cfg_.on_missing_state);
   stat.add("deadline: periods without a fresh state", missed_periods_);

@@ -447,10 +447,18 @@ class PolicyRos {
   ros::Time clock_high_;           //!< simulated time: the latest clock seen (a jump back restarts the pairing)
   uint64_t missed_periods_ = 0, stopped_periods_ = 0, held_periods_ = 0, missed_in_row_ = 0;
   uint64_t diag_missed_ = 0;
-  // Latency camera stamp -> command publication (wall clock, real time): the last latency_window samples.
-  std::vector<double> latency_ring_;
-  size_t latency_next_ = 0;
-  uint64_t latency_samples_ = 0;
+  /** The last `size` samples of a latency [s] and their percentiles. */
+  struct LatencyWindow {
+    size_t size = 1000;
+    std::vector<double> ring;
+    size_t next = 0;
+    uint64_t total = 0;
+    void add(double x);
+    /** p in (0, 1]: the smallest sample with at least p of the window at or below it (0 when empty). */
+    double percentile(double p) const;
+  };
+  // Wall clock, real time: camera stamp -> command publication, and -> the observation's arrival here.
+  LatencyWindow latency_, obs_latency_;
   std::map<uint32_t, EpisodeRecord> records_;
   std::vector<CurveRow> curve_;
   long long decisions_at_start_ = 0;
