@@ -59,3 +59,4 @@ scenarios:                    # the random scenario generator
   min_clearance: 0.1          # [m] free gap between objects and walls
   min_target_distance: 0.6    # [m] robot centre to target centre at the start
   max_target_distance: 2.5    # [m]
+  min_visible_share: 0.0      # [-] least share of the target width in line of sight from the start (0: any)

@@ -202,6 +202,42 @@ bool obstacleBetween(const Scenario& s, const SimConfig&) {
   return os.get(s.obstacle)->RayCast(&out, in, detail::transform(s.obstacle.x, s.obstacle.y, s.obstacle.theta), 0);
 }
 
+bool obstacleInPath(const Scenario& s, const SimConfig& config) {
+  if (s.obstacle.shape == Obstacle::Shape::None) return false;
+  const double dx = s.target_x - s.robot.x, dy = s.target_y - s.robot.y;
+  const double len = std::hypot(dx, dy) - config.field.target_diameter / 2;
+  if (len <= 0.0) return false;
+  b2PolygonShape corridor;  // from the robot centre to the target's near side, the robot's width wide
+  corridor.SetAsBox(static_cast<float>(len / 2), static_cast<float>(config.robot.width / 2));
+  const double a = std::atan2(dy, dx);
+  const b2Transform xc = detail::transform(s.robot.x + std::cos(a) * len / 2, s.robot.y + std::sin(a) * len / 2, a);
+  const detail::ObstacleShape os = detail::obstacleShape(s.obstacle);
+  const b2Transform xo = detail::transform(s.obstacle.x, s.obstacle.y, s.obstacle.theta);
+  return detail::shapeDistance(corridor, xc, *os.get(s.obstacle), xo) <= 0.0;
+}
+
+double visibleShare(const Scenario& s, const SimConfig& config) {
+  if (s.obstacle.shape == Obstacle::Shape::None) return 1.0;
+  const detail::ObstacleShape os = detail::obstacleShape(s.obstacle);
+  const b2Transform xf = detail::transform(s.obstacle.x, s.obstacle.y, s.obstacle.theta);
+  const double dx = s.target_x - s.robot.x, dy = s.target_y - s.robot.y;
+  const double len = std::max(1e-9, std::hypot(dx, dy));
+  const double px = -dy / len, py = dx / len;  // across the line of sight
+  const double r = config.field.target_diameter / 2;
+  constexpr int kRays = 15;
+  int visible = 0;
+  for (int k = 0; k < kRays; ++k) {
+    const double off = r * (2.0 * k / (kRays - 1) - 1.0) * 0.98;  // just inside the silhouette
+    b2RayCastInput in;
+    in.p1.Set(static_cast<float>(s.robot.x), static_cast<float>(s.robot.y));
+    in.p2.Set(static_cast<float>(s.target_x + off * px), static_cast<float>(s.target_y + off * py));
+    in.maxFraction = 1.0f;
+    b2RayCastOutput out;
+    if (!os.get(s.obstacle)->RayCast(&out, in, xf, 0)) ++visible;
+  }
+  return double(visible) / kRays;
+}
+
 ScenarioGenerator::ScenarioGenerator(const SimConfig& config, uint64_t seed) : config_(config), rng_(seed) {}
 
 Scenario ScenarioGenerator::sampleObstacle(Scenario s, bool between) {
@@ -217,7 +253,9 @@ Scenario ScenarioGenerator::sampleObstacle(Scenario s, bool between) {
     const double t = uniform(0.35, 0.65);
     const double dx = s.target_x - s.robot.x, dy = s.target_y - s.robot.y;
     const double len = std::hypot(dx, dy);
-    const double side = uniform(-0.25, 0.25) * std::min(o.width, o.height);
+    // Through the centre line (the default); in the visible mode anywhere across the robot's path.
+    const double side = g.min_visible_share > 0.0 ? uniform(-0.5, 0.5) * (config_.robot.width + std::min(o.width, o.height))
+                                                  : uniform(-0.25, 0.25) * std::min(o.width, o.height);
     o.x = s.robot.x + t * dx - side * dy / len;
     o.y = s.robot.y + t * dy + side * dx / len;
   } else {
@@ -249,11 +287,19 @@ Scenario ScenarioGenerator::generate(double distance, double heading_bound, bool
   auto uniform = [&](double a, double b) { return a + (b - a) * u01(rng_); };
   const double r_target = config_.field.target_diameter / 2;
   const double size = config_.field.size;
+  // Visible mode: "in the way" means in the robot's path (obstacleInPath), the distance of such a
+  // scenario is drawn where an obstacle fits between the two, and a start from which the target
+  // cannot be seen well enough is redrawn with the same kind (in the way or not).
+  const bool visible_mode = g.min_visible_share > 0.0;
+  const double between_min_d = std::max(g.min_target_distance, 1.0);
   for (int attempt = 0; attempt < 100000; ++attempt) {
     Scenario s;
     s.target_x = uniform(r_target + g.min_clearance, size - r_target - g.min_clearance);
     s.target_y = uniform(r_target + g.min_clearance, size - r_target - g.min_clearance);
-    const double d = distance < 0.0 ? uniform(g.min_target_distance, g.max_target_distance) : distance;
+    const bool far_between = visible_mode && between && distance < 0.0 && g.max_target_distance > between_min_d;
+    const double d = distance >= 0.0 ? distance
+                     : far_between   ? uniform(between_min_d, g.max_target_distance)
+                                     : uniform(g.min_target_distance, g.max_target_distance);
     const double bearing = uniform(-M_PI, M_PI);
     s.robot.x = s.target_x + d * std::cos(bearing);
     s.robot.y = s.target_y + d * std::sin(bearing);
@@ -263,7 +309,12 @@ Scenario ScenarioGenerator::generate(double distance, double heading_bound, bool
     const bool want_between = between && d > 0.9;
     s = sampleObstacle(s, want_between);
     if (minGap(s, config_) < g.min_clearance) continue;
-    if (obstacleBetween(s, config_) != want_between) continue;
+    if (!visible_mode) {
+      if (obstacleBetween(s, config_) != want_between) continue;
+    } else {
+      if (obstacleInPath(s, config_) != want_between) continue;
+      if (visibleShare(s, config_) < g.min_visible_share) continue;
+    }
     if (!validateScenario(s, config_).empty()) continue;
     return s;
   }

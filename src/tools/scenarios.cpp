@@ -19,13 +19,16 @@ int main(int argc, char** argv) {
     const sim::SimConfig config = cli::loadSimConfig(args);
     sim::ScenarioGenerator gen(config, static_cast<uint64_t>(seed));
     std::vector<sim::Scenario> v;
-    int between = 0;
+    long long between = 0, in_path = 0, hidden = 0;
     for (long long i = 0; i < count; ++i) {
       v.push_back(gen.next());
       between += sim::obstacleBetween(v.back(), config);
+      in_path += sim::obstacleInPath(v.back(), config);
+      hidden += sim::visibleShare(v.back(), config) == 0.0;
     }
     sim::saveScenarios(args.str("out"), v);
-    nlohmann::json j{{"scenarios", count}, {"seed", seed}, {"obstacle_between", between}, {"out", args.str("out")}};
+    nlohmann::json j{{"scenarios", count}, {"seed", seed}, {"obstacle_between", between},
+                     {"obstacle_in_path", in_path}, {"target_hidden", hidden}, {"out", args.str("out")}};
     std::cout << j.dump() << "\n";
     return 0;
   });

@@ -116,6 +116,54 @@ TEST(Scenario, GeneratorIsSeededValidAndHonoursTheBetweenShare) {
   EXPECT_LT(between, n * 0.55);
 }
 
+TEST(Scenario, VisibleShareAndPathOnHandMadeGeometry) {
+  SimConfig c;  // target diameter 0.4, robot 0.4 wide
+  Scenario s;
+  s.robot = {0.5, 1.5, 0.0};
+  s.target_x = 2.5;
+  s.target_y = 1.5;
+  EXPECT_DOUBLE_EQ(visibleShare(s, c), 1.0);  // no obstacle
+  EXPECT_FALSE(obstacleInPath(s, c));
+  s.obstacle.shape = Obstacle::Shape::Cylinder;
+  s.obstacle.width = s.obstacle.height = 0.5;
+  s.obstacle.x = 1.5;
+  s.obstacle.y = 1.5;  // halfway, 0.5 wide: hides the whole target (0.4 wide, twice as far)
+  EXPECT_DOUBLE_EQ(visibleShare(s, c), 0.0);
+  EXPECT_TRUE(obstacleInPath(s, c));
+  EXPECT_TRUE(obstacleBetween(s, c));
+  s.obstacle.width = s.obstacle.height = 0.2;
+  s.obstacle.y = 1.5 + 0.15;  // off the centre line, in the robot's path (0.15 < 0.2 + 0.1), hiding part of the target
+  EXPECT_FALSE(obstacleBetween(s, c));
+  EXPECT_TRUE(obstacleInPath(s, c));
+  const double share = visibleShare(s, c);
+  EXPECT_GT(share, 0.0);
+  EXPECT_LT(share, 1.0);
+  s.obstacle.y = 1.5 + 0.5;  // beside the path
+  EXPECT_FALSE(obstacleInPath(s, c));
+  EXPECT_DOUBLE_EQ(visibleShare(s, c), 1.0);
+}
+
+TEST(Scenario, VisibleModeKeepsTheTargetInSightAndTheObstacleInThePath) {
+  SimConfig c;
+  c.scenarios.between_share = 0.5;
+  c.scenarios.min_visible_share = 0.3;
+  ScenarioGenerator g(c, 5);
+  int in_path = 0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const Scenario s = g.next();
+    EXPECT_EQ(validateScenario(s, c), "");
+    EXPECT_GE(visibleShare(s, c), 0.3);
+    if (obstacleInPath(s, c)) {
+      ++in_path;
+      EXPECT_GE(std::hypot(s.target_x - s.robot.x, s.target_y - s.robot.y), 1.0 - 1e-9);
+    }
+  }
+  // The share asked for is kept: the visibility rule redraws a scenario of the same kind.
+  EXPECT_GT(in_path, n * 0.45);
+  EXPECT_LT(in_path, n * 0.6);
+}
+
 TEST(Scenario, EasyMissionsStartNearAndFaceTheTarget) {
   SimConfig c;
   ScenarioGenerator g(c, 3);

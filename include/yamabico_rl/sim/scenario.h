@@ -53,10 +53,26 @@ std::string validateScenario(const Scenario& s, const SimConfig& config);
 /** @brief True when the segment from the robot centre to the target centre passes through the obstacle. */
 bool obstacleBetween(const Scenario& s, const SimConfig& config);
 
+/** @brief True when the obstacle overlaps the corridor, the robot's width wide, from the robot centre
+ *  to the near side of the target: driving straight at the target would run into it. */
+bool obstacleInPath(const Scenario& s, const SimConfig& config);
+
+/**
+ * @brief Share (0..1) of the target's width that is in line of sight from the robot's start position:
+ * 15 rays from the robot centre to points spread across the target's diameter, perpendicular to the
+ * line of sight, and the share of them that the obstacle does not cut. 1 without an obstacle.
+ */
+double visibleShare(const Scenario& s, const SimConfig& config);
+
 /**
  * @brief Seeded random scenarios: robot anywhere with any heading, target at a distance in
  * [min_target_distance, max_target_distance], obstacle a box or a cylinder of random size; a share
- * `between_share` of them has the obstacle on the straight line between robot and target.
+ * `between_share` of them has the obstacle in the way. With min_visible_share = 0 "in the way" means
+ * on the straight line between robot and target (obstacleBetween()). With min_visible_share > 0 at
+ * least that share of the target's width is in line of sight from the start (visibleShare()), so that
+ * the robot sees the target once it turns towards it (the paper's Fig. 8: the target is seen first and
+ * then "disappears gradually due to an obstacle"), and "in the way" means in the robot's path
+ * (obstacleInPath()), at a start distance of at least 1 m.
  * Every scenario it returns passes validateScenario() with at least min_clearance between objects.
  */
 class ScenarioGenerator {

@@ -118,6 +118,7 @@ struct ScenarioGenConfig {
   double min_clearance = 0.10;      //!< [m] smallest free gap between any two objects and the walls
   double min_target_distance = 0.6; //!< [m] smallest robot-centre to target-centre distance
   double max_target_distance = 2.5; //!< [m] largest robot-centre to target-centre distance
+  double min_visible_share = 0.0;   //!< [-] least share of the target's width in line of sight from the start position (0: any)
 
   template <class V>
   void visit(V& v) {
@@ -128,6 +129,7 @@ struct ScenarioGenConfig {
     v("scenarios/min_clearance", min_clearance, 0.0, 1.0, "[m] free gap between objects");
     v("scenarios/min_target_distance", min_target_distance, 0.0, 30.0, "[m] start distance lower bound");
     v("scenarios/max_target_distance", max_target_distance, 0.0, 30.0, "[m] start distance upper bound");
+    v("scenarios/min_visible_share", min_visible_share, 0.0, 1.0, "[-] least unoccluded share of the target's width seen from the start (0: any)");
   }
 };
 
