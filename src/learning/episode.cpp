@@ -55,13 +55,44 @@ void QLearner::apply(const Transition& tr, double alpha) {
 
 void QLearner::update(const Transition& tr) {
   std::uint32_t& n = updates_[static_cast<size_t>(tr.state) * static_cast<size_t>(q_.actions()) + static_cast<size_t>(tr.action)];
-  apply(tr, learningRate(c_, n));
+  if (c_.lambda <= 0.0) apply(tr, learningRate(c_, n));
   if (n < UINT32_MAX) ++n;
   std::uint32_t& v = visits_[static_cast<size_t>(tr.state)];
   if (v < UINT32_MAX) ++v;
 }
 
+void QLearner::lambdaReturns(const std::vector<Transition>& episode) {
+  const size_t n = episode.size();
+  std::vector<double> target(n);
+  double g_next = 0.0;
+  for (size_t i = n; i-- > 0;) {
+    const Transition& tr = episode[i];
+    const double disc = decisionDiscount(c_, tr.periods);
+    double g;
+    if (i + 1 == n) {
+      g = tr.reward + (tr.terminal ? 0.0 : disc * q_.maxQ(tr.next_state));
+    } else {
+      const Transition& nx = episode[i + 1];
+      g = tr.reward + disc * ((1.0 - c_.lambda) * q_.q(nx.state, nx.action) + c_.lambda * g_next);
+    }
+    target[i] = g;
+    g_next = g;
+  }
+  // The update counts already include this episode's decisions: a pair's k-th occurrence from the
+  // end uses the rate of its (n - k)-th update.
+  std::vector<std::uint32_t> seen(updates_.size(), 0);
+  for (size_t i = n; i-- > 0;) {
+    const Transition& tr = episode[i];
+    const size_t k = static_cast<size_t>(tr.state) * static_cast<size_t>(q_.actions()) + static_cast<size_t>(tr.action);
+    const std::uint32_t before = updates_[k] > seen[k] ? updates_[k] - seen[k] - 1 : 0;
+    ++seen[k];
+    const double alpha = learningRate(c_, before);
+    q_.set(tr.state, tr.action, (1.0 - alpha) * q_.q(tr.state, tr.action) + alpha * target[i]);
+  }
+}
+
 void QLearner::endEpisode(const std::vector<Transition>& episode) {
+  if (c_.lambda > 0.0) lambdaReturns(episode);
   if (c_.replay_episodes <= 0) return;
   memory_.push_back(episode);
   while (static_cast<int>(memory_.size()) > c_.replay_episodes) memory_.pop_front();

@@ -190,6 +190,11 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       last_temperature = p.temperature;
       p.window_success = window.empty() ? 0.0 : double(window_successes) / double(window.size());
       p.wall_s = since(t0);
+      if (full && static_cast<int>(window.size()) == t.window && p.window_success > summary.best_success_rate) {
+        summary.best_success_rate = p.window_success;
+        summary.best_episode = episode;
+        summary.best_wall_s = p.wall_s;
+      }
       curve.push_back(p);
       ++episode;
       if (static_cast<int>(window.size()) == t.window && double(window_successes) / t.window > t.target_success) {

@@ -36,6 +36,14 @@ int main(int argc, char** argv) {
     if (args.has("max-episodes")) setup.train.max_episodes = args.integer("max-episodes", 1);
     checkParams(setup.train);
     const std::string out = args.str("out", "policy");
+    // The parents of the policy directory (config/policies/ on a fresh checkout); savePolicy makes the last one.
+    for (size_t i = out.find('/', 1); i != std::string::npos; i = out.find('/', i + 1)) {
+      const std::string parent = out.substr(0, i);
+      struct stat ps;
+      if (stat(parent.c_str(), &ps) != 0 && mkdir(parent.c_str(), 0755) != 0) {
+        throw std::runtime_error("cannot create directory '" + parent + "'");
+      }
+    }
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
 
@@ -52,6 +60,9 @@ int main(int argc, char** argv) {
                            {"learning_s", s.learning_s},
                            {"steps_per_s", s.steps_per_s},
                            {"success_rate", s.success_rate},
+                           {"best_success_rate", s.best_success_rate},
+                           {"best_episode", s.best_episode},
+                           {"best_wall_s", s.best_wall_s},
                            {"reached_target", s.reached},
                            {"som_quantization_error", s.som_quantization_error},
                            {"som_topographic_error", s.som_topographic_error},
@@ -73,7 +84,8 @@ int main(int argc, char** argv) {
       if (std::system(cmd.c_str()) != 0) std::cerr << "train: could not draw learning_curve.png\n";
     }
     nlohmann::json last{{"episodes", s.episodes}, {"steps", s.steps}, {"wall_s", s.wall_s},
-                        {"success_rate", s.success_rate}, {"reached_target", s.reached}, {"policy", out}};
+                        {"success_rate", s.success_rate}, {"best_success_rate", s.best_success_rate},
+                        {"steps_per_s", s.steps_per_s}, {"reached_target", s.reached}, {"policy", out}};
     std::cout << last.dump() << "\n";
     return s.reached ? 0 : 3;
   });

@@ -137,6 +137,38 @@ TEST(QLearner, ReplayPropagatesTheRewardBackwardsOnHandComputedValues) {
   EXPECT_EQ(l.visits()[2], 1u);  // replays are not counted as decisions
 }
 
+TEST(QLearner, LambdaReturnsOnHandComputedValues) {
+  // s0 -(a1)-> s1 -(a4)-> s2 -(a8)-> target, two periods each for the first two decisions.
+  const std::vector<Transition> ep = {{0, 1, 0.0, 1, false, 2}, {1, 4, 0.0, 2, false, 2}, {2, 8, 1.0, 2, true, 1}};
+  LearnConfig c;
+  c.alpha = 0.5;
+  c.gamma = 0.9;
+  c.discount_per_period = true;
+  c.lambda = 0.8;
+  QTable q(3, 9);
+  q.set(1, 4, 0.4);  // values before the episode: the returns bootstrap on them
+  q.set(2, 8, 0.2);
+  QLearner l(q, c);
+  for (const auto& t : ep) l.update(t);  // lambda > 0: nothing changes online ...
+  EXPECT_DOUBLE_EQ(q.q(2, 8), 0.2);
+  EXPECT_EQ(l.visits()[0], 1u);           // ... but the decisions are counted
+  l.endEpisode(ep);
+  // G2 = 1 (terminal); G1 = 0 + 0.81 (0.2 * 0.2 + 0.8 * 1) = 0.6804; G0 = 0.81 (0.2 * 0.4 + 0.8 * 0.6804).
+  const double g1 = 0.81 * (0.2 * 0.2 + 0.8 * 1.0);
+  const double g0 = 0.81 * (0.2 * 0.4 + 0.8 * g1);
+  EXPECT_NEAR(q.q(2, 8), 0.2 + 0.5 * (1.0 - 0.2), 1e-12);
+  EXPECT_NEAR(q.q(1, 4), 0.4 + 0.5 * (g1 - 0.4), 1e-12);
+  EXPECT_NEAR(q.q(0, 1), 0.5 * g0, 1e-12);
+  // A timeout bootstraps on the best value of the state it stopped in: G = r + g max_a Q(s', a).
+  QTable t(2, 9);
+  t.set(1, 3, 0.5);
+  QLearner lt(t, c);
+  const std::vector<Transition> to = {{0, 0, 0.0, 1, false, 1}};
+  lt.update(to[0]);
+  lt.endEpisode(to);
+  EXPECT_NEAR(t.q(0, 0), 0.5 * 0.9 * 0.5, 1e-12);
+}
+
 TEST(QController, VisitsScheduleGivesEachStateItsOwnTemperature) {
   QTable q(2, 9);
   BoltzmannConfig b;

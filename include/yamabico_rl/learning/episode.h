@@ -49,6 +49,7 @@ struct LearnConfig {
   double initial_q = 0.0;             //!< initial value of every Q(s,a) (the paper: e.g. all zeros; > 0 is optimistic)
   std::string repeat_scope = "state"; //!< what ends a repeated action: "state" or "vision_zone" (file comment)
   int replay_episodes = 0;            //!< after each episode, re-apply the last K episodes' updates (QLearner); 0: the paper
+  double lambda = 0.0;                //!< 0: one-step Q-learning online (the paper); > 0: episodic lambda-returns (QLearner)
   BoltzmannConfig boltzmann;
 
   template <class V>
@@ -64,6 +65,7 @@ struct LearnConfig {
     v("initial_q", initial_q, -100.0, 100.0, "initial Q value (optimistic when > 0)");
     v("repeat_scope", repeat_scope, 0, 0, "state (any state change ends a repeated action) or vision_zone (far-zone node changes do not)");
     v("replay_episodes", replay_episodes, 0, 100000, "after each episode replay the last K episodes backwards (paper: 0)");
+    v("lambda", lambda, 0.0, 1.0, "0: one-step Q-learning, online (the paper); > 0: at each episode end, every decision moves towards its lambda-return (Sarsa(lambda), offline)");
     boltzmann.visit(v);
   }
   /** @brief Refuses unknown names (repeat_scope, boltzmann/schedule) with yamabico_rl::ParamError. */
@@ -143,6 +145,14 @@ bool decisionHolds(const LearnConfig& c, const StateSpace& space, int decision_s
  * start of the path at once and every lived transition is used K times. Replayed updates are the same
  * one-step rule (at the rate of the pair's last update) and are not counted. Deterministic: no random
  * choice is involved.
+ *
+ * With lambda > 0 (an option, not the paper) update() applies nothing to the table (it still counts),
+ * and endEpisode() moves each decision's Q(s_t, a_t) towards its lambda-return, computed backwards
+ * over the episode with the table as it was before the episode:
+ *   G_t = r_t + g_t ((1 - lambda) Q(s_t+1, a_t+1) + lambda G_t+1),   G of the last decision =
+ *   r (terminal) or r + g max_a Q(s', a) (timeout),
+ * i.e. offline Sarsa(lambda) (Loch and Singh 1998: eligibility traces find good memoryless policies
+ * where one-step Q-learning is misled by states that look alike). lambda = 1 is Monte Carlo.
  */
 class QLearner {
  public:
@@ -159,6 +169,7 @@ class QLearner {
 
  private:
   void apply(const Transition& tr, double alpha);
+  void lambdaReturns(const std::vector<Transition>& episode);
   QTable& q_;
   LearnConfig c_;
   std::vector<std::uint32_t> visits_;

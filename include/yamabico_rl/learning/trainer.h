@@ -12,10 +12,16 @@
  * rule and for the reported success rate.
  *
  * Workers: with workers = 1 every decision updates the table at once (exactly what the policy node
- * does in learn mode). With W > 1, W episodes run in parallel on a frozen table, their transitions
- * are applied afterwards in episode order; deterministic for a given seed and W. Every episode's
- * scenario and action sampling come from random streams seeded by (seed, episode index), so results
- * do not depend on thread timing.
+ * does in learn mode), through a QLearner (episode.h), which also keeps the per-state decision counts
+ * of the "visits" temperature schedule and, when replay_episodes > 0, replays past episodes after each
+ * one. With W > 1, W episodes run in parallel on a frozen table and frozen counts; their transitions
+ * are applied afterwards in episode order (each episode's replay after its own updates); deterministic
+ * for a given seed and W. Every episode's scenario and action sampling come from random streams
+ * seeded by (seed, episode index), so results do not depend on thread timing. The wall-time limit is
+ * the one thing that can: for a reproducible run stop it by max_episodes (or the target).
+ *
+ * The curve's temperature is the schedule's temperature of the episode ("episodes") or the mean over
+ * the episode's decisions of the states' temperatures ("visits").
  */
 #include <functional>
 #include <string>
@@ -99,6 +105,9 @@ struct TrainSummary {
   double wall_s = 0.0;           //!< whole run
   double exploration_s = 0.0, som_s = 0.0, learning_s = 0.0;
   double success_rate = 0.0;     //!< over the last window of full-task trials
+  double best_success_rate = 0.0;//!< best success rate over a full window of full-task trials during the run
+  long long best_episode = -1;   //!< episode (0-based) that ended that best window
+  double best_wall_s = 0.0;      //!< [s] learning time when it ended
   bool reached = false;          //!< the target success rate was exceeded
   double som_quantization_error = 0.0, som_topographic_error = 0.0;
   double steps_per_s = 0.0;      //!< learning control periods per second
