@@ -119,6 +119,9 @@ class TestAnalyze(unittest.TestCase):
             self.assertEqual(v[zone]["differ_share"], 0.0)
             self.assertEqual(v[zone]["entropy"], 0.0)
         self.assertFalse(v["zone_modes_differ"])
+        # Prototypes (write_policy): nodes 0, 1 closer on the right, nodes 2, 3 closer on the left.
+        self.assertEqual(v["far_side_obstacle"]["left"], {"visited": 2, "away": 0, "straight": 2, "toward": 0})
+        self.assertEqual(v["far_side_obstacle"]["right"], {"visited": 2, "away": 0, "straight": 2, "toward": 0})
 
     def test_alternating_far_zone_and_unvisited_near_zone(self):
         v = self.vision(1)
@@ -132,6 +135,10 @@ class TestAnalyze(unittest.TestCase):
         self.assertIsNone(v["near"]["mode"])
         self.assertIsNone(v["near"]["entropy"])
         self.assertFalse(v["zone_modes_differ"])
+        # St/Bw turns right, St/Fw left: node 0 (right closer) toward, 1 away; node 2 (left closer) away, 3 toward.
+        self.assertEqual(v["far_side_obstacle"]["left"], {"visited": 2, "away": 1, "straight": 0, "toward": 1})
+        self.assertEqual(v["far_side_obstacle"]["right"], {"visited": 2, "away": 1, "straight": 0, "toward": 1})
+        self.assertEqual(v["far"]["turn_share"], {"left": 0.5, "straight": 0.0, "right": 0.5})
 
     def test_near_zone_turns_away(self):
         v = self.vision(2)
