@@ -11,3 +11,8 @@ endif()
 
 # PolicyAgent's real-time pairing and clock-jump restart (no master).
 yamabico_add_gtest(test_rt_agent test/ros/test_rt_agent.cpp yamabico_policy_ros)
+
+# The four nodelets of launch/sim_nodelets.launch in one manager run the loop.
+if(CATKIN_ENABLE_TESTING)
+  add_rostest(test/ros/sim_nodelets.test DEPENDENCIES yamabico_sim_ros yamabico_policy_ros yamabico_tracker_ros yamabico_sonar_ros)
+endif()
