@@ -1,11 +1,17 @@
-<!-- The simulation: the Box2D Yamabico simulator, the robot model, the exploration node that drives
-     the robot with random wheel commands (the paper's exploration phase), and rviz.
-       ./yamabico sim [rviz:=false] [seed:=N] [scenario:=FILE.yaml] [lockstep:=true]
+<!-- The simulation: the Box2D Yamabico simulator, the robot model, perception, the learned policy
+     that drives the robot (or, with controller:=explorer, random wheel commands: the paper's
+     exploration phase), and rviz.
+       ./yamabico sim [rviz:=false] [seed:=N] [scenario:=FILE.yaml] [lockstep:=true] [policy:=DIR]
+                      [controller:=policy|explorer] [respawn:=true]
      yamabico_sim        simulator: sonar, camera, odometry, ground truth, world markers, episodes
      robot_state_publisher   base_link -> sonar_N, camera_link from the URDF made of config/sim.yaml
      target_tracker      yellow-blob tracker: camera image -> target/observation (vision state), target/debug_image
-     sonar_quantizer     Kohonen map + near-zone code: sonar -> sonar/state (map: the map argument)
-     yamabico_explorer   random wheel commands (record_csv:=FILE records the front sonar ranges)
+     sonar_quantizer     Kohonen map + near-zone code: sonar -> sonar/state (on the policy's map)
+     q_policy            (controller:=policy) greedy over the policy's Q table: state -> wheel_cmd
+     yamabico_explorer   (controller:=explorer) random wheel commands (record_csv:=FILE records the
+                         front sonar ranges; the quantizer then runs on the map argument)
+     With respawn:=true (the default) a node that dies is restarted and the system carries on; the
+     simulator stops the robot while no wheel command comes (cmd_timeout).
      rviz                config/yamabico_rl.rviz -->
 <launch>
   <arg name="rviz" default="true" doc="open rviz"/>
@@ -15,7 +21,13 @@
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
   <arg name="record_csv" default="" doc="exploration: write the 7 front sonar ranges of every step here"/>
-  <arg name="map" default="$(find yamabico_rl)/config/maps/default_12x8.map" doc="Kohonen map of the sonar quantizer"/>
+  <arg name="controller" default="policy" doc="policy: q_policy drives the robot; explorer: random wheel commands"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
+  <arg name="map" default="$(find yamabico_rl)/config/maps/default_12x8.map" doc="the quantizer's map with controller:=explorer"/>
+  <arg name="respawn" default="true" doc="restart a node that dies (false: a dying node ends the launch)"/>
+  <arg name="with_policy" value="$(eval controller == 'policy')"/>
+  <!-- the map the policy names in its q_table.txt ("map som_<hash>.map"); a missing policy stops here -->
+  <arg name="map_used" value="$(eval (policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if with_policy else map)"/>
 
   <param name="/use_sim_time" value="$(arg lockstep)"/>
   <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
@@ -26,16 +38,29 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="max_episodes" value="$(arg max_episodes)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
 
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" respawn="$(arg respawn)"/>
 
-  <include file="$(find yamabico_rl)/launch/tracker.launch"/>
+  <include file="$(find yamabico_rl)/launch/tracker.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+  </include>
   <include file="$(find yamabico_rl)/launch/quantizer.launch">
-    <arg name="map_file" value="$(arg map)"/>
+    <arg name="map_file" value="$(arg map_used)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
 
-  <node pkg="yamabico_rl" type="yamabico_explorer" name="yamabico_explorer" output="screen">
+  <include if="$(arg with_policy)" file="$(find yamabico_rl)/launch/q_policy.launch">
+    <arg name="mode" value="execute"/>
+    <arg name="policy" value="$(arg policy)"/>
+    <arg name="map" value="$(arg map_used)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+  </include>
+
+  <node unless="$(arg with_policy)" pkg="yamabico_rl" type="yamabico_explorer" name="yamabico_explorer" output="screen"
+        respawn="$(arg respawn)">
     <rosparam command="load" file="$(find yamabico_rl)/config/explorer.yaml"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
