@@ -11,5 +11,15 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
-  add_rostest(test/ros/rviz_topics.test DEPENDENCIES yamabico_sim yamabico_explorer target_tracker sonar_quantizer)
+  add_rostest(test/ros/rviz_topics.test DEPENDENCIES yamabico_sim yamabico_explorer target_tracker sonar_quantizer q_policy)
+endif()
+
+# The shipped policy through the lockstep graph, scenario by scenario against the in-process evaluation.
+if(CATKIN_ENABLE_TESTING)
+  add_rostest(test/ros/shipped_policy.test DEPENDENCIES yamabico_sim target_tracker sonar_quantizer q_policy yamabico_evaluate)
+endif()
+
+# Learning through the lockstep graph improves the success rate.
+if(CATKIN_ENABLE_TESTING)
+  add_rostest(test/ros/train_improves.test DEPENDENCIES yamabico_sim target_tracker sonar_quantizer q_policy)
 endif()
