@@ -602,11 +602,6 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   cmd_pub_ = nh_.advertise<WheelCommand>(names::kWheelCmd, 10);
   status_pub_ = nh_.advertise<PolicyStatus>(names::kPolicyStatus, 10);
   marker_pub_ = nh_.advertise<visualization_msgs::Marker>(names::kPolicyMarker, 10);
-  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  episode_sub_ = nh_.subscribe(names::kEpisode, 100, &PolicyRos::onEpisode, this, hints);
-  obs_sub_ = nh_.subscribe(names::kTargetObservation, 100, &PolicyRos::onObservation, this, hints);
-  sonar_sub_ = nh_.subscribe(names::kSonarState, 100, &PolicyRos::onSonarState, this, hints);
-
   updater_.setHardwareID("q_policy");
   freq_min_ = cfg_.min_rate;
   freq_max_ = cfg_.max_rate;
@@ -633,6 +628,11 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
            have_policy ? ("policy '" + policy_dir + "'").c_str() : "table from zero", vision::kNumVisionStates,
            sonar_states_, map_.cols(), map_.rows(), map_.nodeCount(), train_.seed,
            learn ? (", saving to '" + cfg_.save_dir + "'").c_str() : "");
+  // Last: in a nodelet manager the callbacks may start at once, on another thread.
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  episode_sub_ = nh_.subscribe(names::kEpisode, 100, &PolicyRos::onEpisode, this, hints);
+  obs_sub_ = nh_.subscribe(names::kTargetObservation, 100, &PolicyRos::onObservation, this, hints);
+  sonar_sub_ = nh_.subscribe(names::kSonarState, 100, &PolicyRos::onSonarState, this, hints);
 }
 
 PolicyRos::~PolicyRos() {

@@ -76,10 +76,6 @@ SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv
     camera_pub_ = it.advertiseCamera(names::kCameraImage, 2);
   }
   if (cfg_.lockstep) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10, true);
-  cmd_sub_ = nh_.subscribe(names::kWheelCmd, 10, &SimRos::onWheelCommand, this, ros::TransportHints().tcpNoDelay());
-  reset_srv_ = nh_priv_.advertiseService(names::kResetRandom, &SimRos::onResetRandom, this);
-  set_srv_ = nh_priv_.advertiseService(names::kSetScenario, &SimRos::onSetScenario, this);
-
   diagnostics_.setHardwareID("yamabico_sim");
   diagnostics_.add("simulator", this, &SimRos::diagnose);
 
@@ -99,6 +95,10 @@ SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv
   ROS_INFO("yamabico_sim: %s mode, control period %.3f s (%d physics steps of %.3f s), seed %ld",
            cfg_.lockstep ? "lockstep" : "real-time", sim_cfg_.control_period, sim_cfg_.physicsStepsPerControl(),
            sim_cfg_.physics_dt, static_cast<long>(sim_cfg_.seed));
+  // Last: in a nodelet manager the callbacks may start at once, on another thread.
+  cmd_sub_ = nh_.subscribe(names::kWheelCmd, 10, &SimRos::onWheelCommand, this, ros::TransportHints().tcpNoDelay());
+  reset_srv_ = nh_priv_.advertiseService(names::kResetRandom, &SimRos::onResetRandom, this);
+  set_srv_ = nh_priv_.advertiseService(names::kSetScenario, &SimRos::onSetScenario, this);
 }
 
 ros::Time SimRos::stamp() const {
