@@ -34,6 +34,13 @@ PolicyAgent::PolicyAgent(const AgentConfig& config, learning::QTable q, int sona
     : c_(config), q_(std::move(q)), space_(vision::kNumVisionStates, sonar_states), memory_(config.vision),
       visits_(static_cast<size_t>(q_.states()), 0) {
   c_.learning.check();
+  if (c_.learn && (c_.learning.lambda > 0.0 || c_.learning.replay_episodes > 0 || c_.learning.alpha_min > 0.0)) {
+    // The node learns with the paper's one-step rule at a constant rate; these options are the
+    // in-process trainer's (learning::QLearner), and learning here with them would silently differ.
+    throw std::invalid_argument(
+        "q_policy's learn mode implements the one-step update at a constant alpha; learning/lambda, "
+        "learning/replay_episodes and learning/alpha_min must be 0 (they are options of ./yamabico train)");
+  }
   if (q_.states() != space_.size() || q_.actions() != learning::kNumActions) {
     throw std::invalid_argument("the Q table (" + std::to_string(q_.states()) + " x " + std::to_string(q_.actions()) +
                                 ") does not fit the state space (" + std::to_string(space_.size()) + " x 9)");

@@ -476,6 +476,25 @@ TEST(PolicyAgent, ApproximatePairingForRealTime) {
   EXPECT_EQ(agent.counters().successes, 1u);
 }
 
+TEST(PolicyAgent, LearnModeRefusesTheTrainersOnlyOptions) {
+  const int sonar_states = 96 + 128;
+  for (int k = 0; k < 3; ++k) {
+    AgentConfig c;
+    c.learn = true;
+    if (k == 0) c.learning.lambda = 0.9;
+    if (k == 1) c.learning.replay_episodes = 5;
+    if (k == 2) c.learning.alpha_min = 0.05;
+    try {
+      PolicyAgent agent(c, learning::QTable(11 * sonar_states, 9), sonar_states);
+      ADD_FAILURE() << "option " << k << " accepted in learn mode";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("one-step"), std::string::npos) << e.what();
+    }
+    c.learn = false;  // executing a table learned with them is fine
+    EXPECT_NO_THROW(PolicyAgent(c, learning::QTable(11 * sonar_states, 9), sonar_states));
+  }
+}
+
 TEST(PolicyAgent, LearnModeStopsAtMaxEpisodesAndUpdatesOnTheTerminalState) {
   const int sonar_states = 96 + 128;
   learning::StateSpace sp(11, sonar_states);
