@@ -257,9 +257,10 @@ TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
   ros::NodeHandle nh;
   std::string save_dir;
   ASSERT_TRUE(ros::param::get("/q_policy/save_dir", save_dir));
-  double alpha = 0, step_reward = 0;
+  double alpha = 0, step_reward = 0, collision_reward = 0;
   ASSERT_TRUE(ros::param::get("/q_policy/learning/alpha", alpha));
   ASSERT_TRUE(ros::param::get("/q_policy/learning/step_reward", step_reward));
+  ASSERT_TRUE(ros::param::get("/q_policy/learning/collision_reward", collision_reward));
   std::vector<WheelCommand> cmds;
   std::vector<PolicyStatus> status;
   ros::Subscriber c = nh.subscribe<WheelCommand>("wheel_cmd", 100, [&](const WheelCommand::ConstPtr& m) { cmds.push_back(*m); });
@@ -317,7 +318,10 @@ TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
   EXPECT_DOUBLE_EQ(status.back().q[a0], expect);
   EXPECT_EQ(status.back().episodes, 1u);
   EXPECT_DOUBLE_EQ(status.back().success_rate, 1.0);
-  // Episode 1 ends in a collision: the second episode, so the node saves and stops.
+  const int a1 = status.back().action;
+  // Episode 1 ends in a collision after one period: the second episode, so the node saves and stops.
+  // When it sampled a0 again, that entry takes the collision's terminal update too.
+  const double saved = a1 == a0 ? (1.0 - alpha) * expect + alpha * (collision_reward + step_reward) : expect;
   end(1.4, 1, EpisodeEvent::COLLISION);
   state(1.4, 9, 200);
   EXPECT_EQ(status.back().outcome, "collision");
@@ -326,7 +330,8 @@ TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
     return stat((save_dir + "/q_table.txt").c_str(), &st) == 0;
   }, 10)) << "nothing saved to " << save_dir;
   const learning::Policy p = learning::loadPolicy(save_dir);
-  EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a0), expect);
+  EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a0), saved);
+  if (a1 != a0) EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a1), alpha * (collision_reward + step_reward));
   EXPECT_FALSE(p.config_yaml.empty());
   EXPECT_NE(p.summary_json.find("\"episodes\": 2"), std::string::npos) << p.summary_json;
   std::ifstream curve(save_dir + "/learning_curve.csv");

@@ -114,17 +114,14 @@ TEST_F(TrackerNode, ObservationsCarryTheImageStampsAndStates) {
       {target(0.15, 0.5), "left_medium"},   {target(0.5, 0.2), "centre_small"}, {target(0.85, 0.85), "right_large"},
       {empty(), "lost_right"},              {target(0.3, 0.5), "left_medium"},  {empty(), "lost_left"},
   };
+  // One image at a time: the tracker keeps only the latest `queue_size` (5) images, and a burst
+  // would lose the oldest on a loaded machine.
   std::vector<ros::Time> sent;
   for (const auto& c : cases) {
-    sent.push_back(nextStamp());
-    image_pub_.publish(makeImage(c.scene, sent.back()));
+    observe(c.scene);
+    sent.push_back(ros::Time(1000 + counter_, 5000));
   }
-  ASSERT_TRUE(waitFor([&] {
-    for (const auto& t : sent) {
-      if (!by_stamp_.count(t.toNSec())) return false;
-    }
-    return true;
-  }));
+  ASSERT_EQ(by_stamp_.size(), sent.size());
   for (size_t i = 0; i < sent.size(); ++i) {
     const TargetObservation& o = by_stamp_[sent[i].toNSec()];
     EXPECT_EQ(o.header.stamp, sent[i]);
