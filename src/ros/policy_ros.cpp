@@ -687,6 +687,19 @@ void PolicyRos::checkClock() {
   missed_in_row_ = 0;
 }
 
+bool PolicyRos::tooOld(const ros::Time& stamp, const char* what) {
+  if (cfg_.sync_tolerance <= 0.0 || cfg_.max_state_age <= 0.0) return false;
+  const ros::Time now = ros::Time::now();
+  if (now.isZero()) return false;
+  const double age = (now - stamp).toSec();
+  if (age <= cfg_.max_state_age) return false;
+  ++too_old_;
+  ROS_WARN_THROTTLE(1.0, "q_policy: dropped a %s %.3f s old (max_state_age %.3f s; stale messages: %llu): a late "
+                    "sensor, or clocks of two machines apart?", what, age, cfg_.max_state_age,
+                    static_cast<unsigned long long>(too_old_));
+  return true;
+}
+
 void PolicyRos::onDeadlineTimer(const ros::WallTimerEvent&) {
   if (finished_ || failed_ || last_fresh_wall_.isZero()) return;  // no deadline before the first state
   const ros::WallTime now = ros::WallTime::now();
@@ -718,6 +731,7 @@ void PolicyRos::onObservation(const TargetObservation::ConstPtr& msg) {
     ROS_WARN_THROTTLE(1.0, "q_policy: dropped a target observation with vision state %d (0..10 expected)", msg->state);
     return;
   }
+  if (tooOld(msg->header.stamp, "target observation")) return;
   VisionInput v;
   v.stamp = msg->header.stamp;
   v.visible = msg->visible;
@@ -743,6 +757,7 @@ void PolicyRos::onSonarState(const SonarState::ConstPtr& msg) {
     ROS_WARN_THROTTLE(1.0, "q_policy: dropped a sonar state %u >= state_count %u", msg->state, msg->state_count);
     return;
   }
+  if (tooOld(msg->header.stamp, "sonar state")) return;
   SonarInput s;
   s.stamp = msg->header.stamp;
   s.state = msg->state;
@@ -1015,6 +1030,7 @@ void PolicyRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("stale or unpaired messages", c.stale_messages);
   stat.add("lost-side disagreements with the tracker", c.lost_side_disagreements);
   stat.add("out-of-order messages (dropped)", c.out_of_order);
+  stat.add("stale messages older than max_state_age (dropped)", too_old_);
   stat.add("clock jumps back (pairing restarted)", c.clock_jumps);
   // Camera frame stamp -> publication of the wheel command it caused, wall clock (real time only).
   stat.add("latency camera stamp -> command p50 [ms]", 1e3 * latency_.percentile(0.50));

@@ -2,7 +2,7 @@
 // simulator's /clock), empty images, and the real-time deadline accounting of q_policy.
 // Simulated time: this test publishes /clock itself. The nodes (rt_faults.test):
 //   exact/q_policy      exact stamps (lockstep pairing)
-//   rt_stop/q_policy    real-time pairing, control_period 0.1 s, on_missing_state stop
+//   rt_stop/q_policy    real-time pairing, control_period 0.1 s, on_missing_state stop, max_state_age 1 s
 //   rt_hold/q_policy    the same with hold (max_hold_periods 3)
 //   vis/target_tracker, son/sonar_quantizer
 // Every node must survive every case and go on answering.
@@ -159,10 +159,15 @@ TEST(PolicyFaults, ExactPairingIgnoresStaleHalvesAndPairsAgainAfterAClockJumpBac
   EXPECT_EQ(p.countAt(1.2), 1u);
 }
 
-TEST(PolicyFaults, RealTimeDropsOutOfOrderHalvesAndStopsWhenStatesStop) {
-  setClock(300.0);
+TEST(PolicyFaults, RealTimeDropsStaleAndOutOfOrderHalvesAndStopsWhenStatesStop) {
+  setClock(200.5);
   Policy p("rt_stop");
   ASSERT_TRUE(p.up()) << "rt_stop/q_policy did not come up";
+  // Older than max_state_age (1 s) by the node's clock: stale, dropped.
+  p.po_.publish(obs(199.0));
+  p.ps_.publish(sonarState(199.0));
+  EXPECT_FALSE(p.commandAt(199.0, 1.0)) << "a stale pair was answered";
+  ASSERT_TRUE(p.diag_.waitAtLeast("stale messages older than max_state_age (dropped)", 2)) << "not counted";
   ASSERT_TRUE(p.pair(200.0));
   ASSERT_TRUE(p.pair(200.1));
   // An observation older than the last one seen: out of order, dropped; its sonar half waits and
@@ -174,23 +179,23 @@ TEST(PolicyFaults, RealTimeDropsOutOfOrderHalvesAndStopsWhenStatesStop) {
   p.po_.publish(obs(200.2));
   EXPECT_TRUE(p.commandAt(200.2, 10.0)) << "the fresh observation did not complete the pair";
   // No more states: every control period (0.1 s) without one is counted and answered with a stop
-  // (0/0, stamped with the clock), never with the last state's command.
+  // (0/0, stamped with the clock, 200.5), never with the last state's command.
   const size_t fresh = p.after(200.2);
   ASSERT_TRUE(waitFor([&] { return p.cmds.size() >= fresh + 3; }, 10.0)) << "no stop commands";
   for (size_t i = fresh; i < p.cmds.size(); ++i) {
     EXPECT_EQ(p.cmds[i].left, 0);
     EXPECT_EQ(p.cmds[i].right, 0);
-    EXPECT_EQ(p.cmds[i].header.stamp, ros::Time(300.0));
+    EXPECT_EQ(p.cmds[i].header.stamp, ros::Time(200.5));
   }
   ASSERT_TRUE(p.diag_.waitAtLeast("deadline: periods stopped", 3));
   EXPECT_GE(p.diag_.number("deadline: periods without a fresh state"), 3);
   EXPECT_EQ(p.diag_.number("deadline: periods held"), 0);
   // States again: answered as before.
-  EXPECT_TRUE(p.pair(201.0));
+  EXPECT_TRUE(p.pair(200.6));
 }
 
 TEST(PolicyFaults, RealTimeHoldResendsTheLastCommandThenStops) {
-  setClock(300.0);
+  setClock(200.5);
   Policy p("rt_hold");
   ASSERT_TRUE(p.up()) << "rt_hold/q_policy did not come up";
   ASSERT_TRUE(p.pair(200.0));
@@ -205,15 +210,15 @@ TEST(PolicyFaults, RealTimeHoldResendsTheLastCommandThenStops) {
       EXPECT_EQ(p.cmds[i].left, last.left);
       EXPECT_EQ(p.cmds[i].right, last.right);
     } else {
-      EXPECT_EQ(p.cmds[i].header.stamp, ros::Time(300.0)) << i - fresh;
+      EXPECT_EQ(p.cmds[i].header.stamp, ros::Time(200.5)) << i - fresh;
       EXPECT_EQ(p.cmds[i].left, 0);
       EXPECT_EQ(p.cmds[i].right, 0);
     }
   }
   ASSERT_TRUE(p.diag_.waitAtLeast("deadline: periods stopped", 2));
   EXPECT_GE(p.diag_.number("deadline: periods held"), 3);  // 4 if the machine was slow between the two pairs
-  // A fresh state ends the run of missed periods: the next gap holds again.
-  ASSERT_TRUE(p.pair(201.0));
+  // A fresh state ends the run of missed periods.
+  ASSERT_TRUE(p.pair(200.6));
 }
 
 // (Times after the policy cases': the tracker's diagnostics run on a simulated-time timer.)

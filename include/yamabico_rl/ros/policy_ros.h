@@ -31,8 +31,8 @@
  * stamped now) or re-sends the last command (hold, at most max_hold_periods in a row, then stop).
  * Lockstep (sync_tolerance = 0) has no deadline: the simulator waits for the command.
  *
- * Faults: with real-time pairing, a half older than the last one of its topic is out of order and
- * dropped (counted); with exact pairing, a half older than the released stamp is stale (dropped,
+ * Faults: with real-time pairing, a half older than the last one of its topic is out of order, and
+ * one older than max_state_age by the node's clock is stale: both dropped (counted); with exact pairing, a half older than the released stamp is stale (dropped,
  * counted). On simulated time, /clock going back by more than clock_jump_threshold (a restarted
  * simulator; the node looks at each message and every second) restarts the pairing: the episode in
  * progress is abandoned without an update and the new time line pairs as from the start (counted,
@@ -147,6 +147,7 @@ struct PolicyRosConfig {
   std::string on_missing_state = "stop";  //!< real time: a period without a fresh state: stop (wheels 0/0) or hold (re-send the last command)
   int max_hold_periods = 5;        //!< hold: stop anyway after this many missed periods in a row (0: hold forever)
   int latency_window = 1000;       //!< commands over which the latency percentiles are taken
+  double max_state_age = 1.0;      //!< [s] real-time pairing: a half older than this by the node's clock is stale, dropped (0: any age)
   double clock_jump_threshold = 0.0;  //!< [s] simulated time: /clock going back by more than this is a jump back (restart)
 
   template <class V>
@@ -169,6 +170,7 @@ struct PolicyRosConfig {
     v("on_missing_state", on_missing_state, 0, 0, "real time, no fresh state in a period: stop or hold");
     v("max_hold_periods", max_hold_periods, 0, 1e6, "hold: stop after this many missed periods in a row (0: never)");
     v("latency_window", latency_window, 1, 1e6, "commands in the latency percentile window");
+    v("max_state_age", max_state_age, 0.0, 3600.0, "[s] real time: older halves are stale, dropped (0: off)");
     v("clock_jump_threshold", clock_jump_threshold, 0.0, 1e6, "[s] sim time: the clock going back by more = a jump back");
   }
 };
@@ -396,6 +398,8 @@ class PolicyRos {
   void publishCommand(int action, const ros::Time& stamp, const ros::Time& camera_stamp = ros::Time());
   void publishLevels(int left, int right, const ros::Time& stamp);
   void checkClock();
+  /** Real-time pairing: true (counted, warned) when @p stamp is older than max_state_age. */
+  bool tooOld(const ros::Time& stamp, const char* what);
   void onDeadlineTimer(const ros::WallTimerEvent&);
   void publishStatus(const AgentStep& step);
   void finish();
@@ -447,6 +451,7 @@ class PolicyRos {
   ros::Time clock_high_;           //!< simulated time: the latest clock seen (a jump back restarts the pairing)
   uint64_t missed_periods_ = 0, stopped_periods_ = 0, held_periods_ = 0, missed_in_row_ = 0;
   uint64_t diag_missed_ = 0;
+  uint64_t too_old_ = 0;           //!< halves dropped as older than max_state_age
   /** The last `size` samples of a latency [s] and their percentiles. */
   struct LatencyWindow {
     size_t size = 1000;
