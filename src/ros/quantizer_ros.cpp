@@ -73,7 +73,6 @@ QuantizerRos::QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
              cfg_.quantizer.near_threshold);
 
   pub_ = nh_.advertise<SonarState>(names::kSonarState, 10);
-  sub_ = nh_.subscribe(names::kSonar, 10, &QuantizerRos::onSonar, this);
 
   updater_.setHardwareID("sonar_quantizer");
   freq_min_ = cfg_.min_rate;
@@ -84,6 +83,8 @@ QuantizerRos::QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   updater_.add("sonar quantizer", this, &QuantizerRos::diagnose);
   // Wall-clock reports, so that a stopped input (or a stopped /clock) still shows up.
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  // Last: in a nodelet manager a callback may run on another thread as soon as this returns.
+  sub_ = nh_.subscribe(names::kSonar, 10, &QuantizerRos::onSonar, this);
 }
 
 void QuantizerRos::onSonar(const SonarArray::ConstPtr& msg) {

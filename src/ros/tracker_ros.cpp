@@ -4,6 +4,7 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -166,7 +167,9 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
       diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10), "input rate");
   updater_.add(*rate_status_);
   updater_.add("tracker", this, &TrackerRos::diagnose);
-  diagnostics_timer_ = nh_.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_.update(); });
+  // Wall clock: the reports go on when /clock stops or jumps back (a restarted simulator).
+  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(std::max(0.05, updater_.getPeriod())),
+                                           [this](const ros::WallTimerEvent&) { updater_.force_update(); });
 
   // The server reads the same private parameters (clamped to the same ranges) and calls
   // reconfigure() once with them; later calls come from rqt_reconfigure / set_parameters.

@@ -86,7 +86,7 @@ class TrackerRos {
   diagnostic_updater::Updater updater_;
   double min_rate_ = 1.0, max_rate_ = 100.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> rate_status_;
-  ros::Timer diagnostics_timer_;
+  ros::WallTimer diagnostics_timer_;
   cv::Mat debug_image_;
 
   // Statistics since the last diagnostics report, and totals.
