@@ -1,5 +1,7 @@
 #include "yamabico_rl/ros/quantizer_ros.h"
 
+#include <visualization_msgs/MarkerArray.h>
+
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -73,6 +75,7 @@ QuantizerRos::QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
              cfg_.quantizer.near_threshold);
 
   pub_ = nh_.advertise<SonarState>(names::kSonarState, 10);
+  zone_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(names::kSonarZoneMarkers, 2);
 
   updater_.setHardwareID("sonar_quantizer");
   freq_min_ = cfg_.min_rate;
@@ -101,6 +104,7 @@ void QuantizerRos::onSonar(const SonarArray::ConstPtr& msg) {
   const sonar::Readings used =
       sonar::applyReadingRules(ranges.data(), cfg_.quantizer.near_threshold, quantizer_->map().maxRange());
   pub_.publish(toMsg(s, used.used, quantizer_->stateCount(), msg->header));
+  if (zone_pub_.getNumSubscribers() > 0) publishZoneMarkers(*msg, used);
 
   const auto invalid = static_cast<std::uint64_t>(std::bitset<8>(s.invalid_mask).count());
   const auto clamped = static_cast<std::uint64_t>(std::bitset<8>(s.clamped_mask).count());
@@ -121,6 +125,42 @@ void QuantizerRos::onSonar(const SonarArray::ConstPtr& msg) {
     ROS_WARN_THROTTLE(10.0, "sonar_quantizer: the sonar reports max_range %.3f m, the map was trained for %.3f m",
                       msg->max_range, quantizer_->map().maxRange());
   updater_.update();
+}
+
+void QuantizerRos::publishZoneMarkers(const SonarArray& msg, const sonar::Readings& used) {
+  const double r = cfg_.quantizer.near_threshold;
+  const double half = 0.5 * (msg.field_of_view > 0.0f ? msg.field_of_view : 0.5236);
+  constexpr int kSegments = 6;
+  visualization_msgs::MarkerArray out;
+  for (int i = 0; i < sonar::kFrontSonars; ++i) {
+    visualization_msgs::Marker m;
+    m.header.stamp = msg.header.stamp;
+    m.header.frame_id = std::string(names::kSonarFramePrefix) + std::to_string(cfg_.quantizer.first_sonar + i);
+    m.ns = "near_zone";
+    m.id = i;
+    m.type = visualization_msgs::Marker::TRIANGLE_LIST;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = m.scale.y = m.scale.z = 1.0;
+    const bool occupied = (used.occupied >> i) & 1u;
+    m.color.r = occupied ? 0.95f : 0.2f;
+    m.color.g = occupied ? 0.15f : 0.8f;
+    m.color.b = 0.2f;
+    m.color.a = occupied ? 0.7f : 0.3f;
+    for (int k = 0; k < kSegments; ++k) {
+      const double a0 = -half + 2.0 * half * k / kSegments, a1 = -half + 2.0 * half * (k + 1) / kSegments;
+      geometry_msgs::Point o, p0, p1;
+      p0.x = r * std::cos(a0);
+      p0.y = r * std::sin(a0);
+      p1.x = r * std::cos(a1);
+      p1.y = r * std::sin(a1);
+      m.points.push_back(o);
+      m.points.push_back(p0);
+      m.points.push_back(p1);
+    }
+    out.markers.push_back(m);
+  }
+  zone_pub_.publish(out);
 }
 
 void QuantizerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {

@@ -20,6 +20,7 @@ constexpr const char* kEpisode = "episode";                 //!< yamabico_rl/Epi
 constexpr const char* kScenario = "scenario";               //!< yamabico_rl/Scenario, latched, current one
 constexpr const char* kTargetObservation = "target/observation";
 constexpr const char* kSonarState = "sonar/state";
+constexpr const char* kSonarZoneMarkers = "sonar/zone_markers";  //!< visualization_msgs/MarkerArray: the near zone per front sonar
 
 // Services (private to the simulator node)
 constexpr const char* kResetRandom = "reset_random";        //!< yamabico_rl/ResetRandom

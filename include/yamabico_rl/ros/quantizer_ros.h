@@ -67,6 +67,8 @@ class QuantizerRos {
 
  private:
   void onSonar(const SonarArray::ConstPtr& msg);
+  /** rviz: each front sonar's near zone (radius D_T) as a wedge, red when occupied, green when free. */
+  void publishZoneMarkers(const SonarArray& msg, const sonar::Readings& used);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, nh_priv_;
@@ -74,6 +76,7 @@ class QuantizerRos {
   std::unique_ptr<sonar::SonarQuantizer> quantizer_;
   ros::Subscriber sub_;
   ros::Publisher pub_;
+  ros::Publisher zone_pub_;  //!< sonar/zone_markers (visualization_msgs/MarkerArray), only while subscribed
   diagnostic_updater::Updater updater_;
   double freq_min_ = 0.0, freq_max_ = 0.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> input_rate_;
