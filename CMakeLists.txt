@@ -19,6 +19,17 @@ set(YAMABICO_CATKIN_COMPONENTS
   roscpp rospy std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs visualization_msgs
   diagnostic_msgs diagnostic_updater dynamic_reconfigure rosgraph_msgs tf2 tf2_ros
   tf2_geometry_msgs image_transport cv_bridge nodelet pluginlib)
+# catkin caches the devel space's environment (build/.../catkin_generated/setup_cached.sh, which the
+# tests run under) from a snapshot taken by find_package(catkin), keeping only the paths that exist
+# then. In a fresh clone the library and Python directories do not exist yet, and the tests'
+# LD_LIBRARY_PATH and PYTHONPATH came out empty (Python tests could not import this package's messages).
+if(CATKIN_DEVEL_PREFIX)
+  set(_yamabico_devel ${CATKIN_DEVEL_PREFIX})
+else()
+  set(_yamabico_devel ${CMAKE_BINARY_DIR}/devel)  # catkin's default
+endif()
+file(MAKE_DIRECTORY ${_yamabico_devel}/lib ${_yamabico_devel}/lib/python3/dist-packages)
+
 find_package(catkin REQUIRED COMPONENTS ${YAMABICO_CATKIN_COMPONENTS} message_generation)
 find_package(box2d REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
