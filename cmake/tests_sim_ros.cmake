@@ -12,6 +12,7 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/rviz_topics.test DEPENDENCIES yamabico_sim yamabico_explorer target_tracker sonar_quantizer q_policy)
+  add_rostest(test/ros/sim_bringup_hz.test DEPENDENCIES yamabico_sim target_tracker sonar_quantizer q_policy)
 endif()
 
 # The shipped policy through the lockstep graph, scenario by scenario against the in-process evaluation.
