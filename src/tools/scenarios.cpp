@@ -5,12 +5,13 @@
 using namespace yamabico_rl;
 
 static const char* kUsage =
-    "usage: yamabico scenarios --count N --seed S --out FILE [--config SIM_YAML]\n"
-    "  random scenarios from the generator of the sim config (scenarios/* keys), in the scenario file format\n";
+    "usage: yamabico scenarios --count N --seed S --out FILE [--config SIM_YAML] [--verbose]\n"
+    "  random scenarios from the generator of the sim config (scenarios/* keys), in the scenario file format;\n"
+    "  --verbose: one JSON line per scenario (obstacle between, in the path, visible share of the target)\n";
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"count", "seed", "out", "config"});
+    const cli::Args args(argc, argv, {"count", "seed", "out", "config"}, {"verbose"});
     if (!args.has("count") || !args.has("out")) throw cli::UsageError("--count and --out are required");
     const long long count = args.integer("count", 0);
     if (count < 1 || count > 10000000) throw cli::UsageError("--count must be in [1, 10000000]");
@@ -22,9 +23,15 @@ int main(int argc, char** argv) {
     long long between = 0, in_path = 0, hidden = 0;
     for (long long i = 0; i < count; ++i) {
       v.push_back(gen.next());
-      between += sim::obstacleBetween(v.back(), config);
-      in_path += sim::obstacleInPath(v.back(), config);
-      hidden += sim::visibleShare(v.back(), config) == 0.0;
+      const bool b = sim::obstacleBetween(v.back(), config), p = sim::obstacleInPath(v.back(), config);
+      const double share = sim::visibleShare(v.back(), config);
+      between += b;
+      in_path += p;
+      hidden += share == 0.0;
+      if (args.has("verbose"))
+        std::cout << nlohmann::json{{"scenario", i}, {"obstacle_between", b}, {"obstacle_in_path", p},
+                                    {"visible_share", share}}.dump()
+                  << "\n";
     }
     sim::saveScenarios(args.str("out"), v);
     nlohmann::json j{{"scenarios", count}, {"seed", seed}, {"obstacle_between", between},
