@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "yamabico_rl/common/params.h"
 
@@ -15,6 +16,23 @@ void LearnConfig::check() const {
   boltzmann.check();
 }
 
+unsigned LearnConfig::actionMask() const {
+  unsigned mask = (1u << kNumActions) - 1u;
+  if (!reverse_actions) {
+    for (int a = 0; a < kNumActions; ++a) {
+      const sim::WheelLevels w = actionLevels(a);
+      // backwards: one wheel backwards and the other not forwards (a turn in place, Bw/Fw or Fw/Bw, stays)
+      if ((w.left < 0 && w.right <= 0) || (w.right < 0 && w.left <= 0)) mask &= ~(1u << a);
+    }
+  }
+  return mask;
+}
+
+bool LearnConfig::terminalOutcome(sim::Outcome outcome) const {
+  return outcome == sim::Outcome::Success || outcome == sim::Outcome::Collision ||
+         (timeout_terminal && outcome == sim::Outcome::Timeout);
+}
+
 double QController::stateTemperature(int s) const {
   if (temperature_ <= 0.0) return 0.0;
   if (visits_ && boltzmann_.perState()) return scheduledTemperature(boltzmann_, (*visits_)[static_cast<size_t>(s)]);
@@ -25,8 +43,21 @@ int QController::act(const Observation& obs, std::mt19937_64& rng) {
   const double ts = stateTemperature(obs.state);
   if (ts <= 0.0) return q_.greedy(obs.state, &rng);
   const double* row = q_.row(obs.state);
-  const double t = effectiveTemperature(boltzmann_, ts, row, q_.actions());
-  return boltzmannSample(row, q_.actions(), t, rng);
+  if (q_.allAllowed()) {
+    const double t = effectiveTemperature(boltzmann_, ts, row, q_.actions());
+    return boltzmannSample(row, q_.actions(), t, rng);
+  }
+  double values[kNumActions];
+  int actions[kNumActions];
+  int n = 0;
+  for (int a = 0; a < q_.actions() && n < kNumActions; ++a) {
+    if (q_.allowed(a)) {
+      values[n] = row[a];
+      actions[n++] = a;
+    }
+  }
+  const double t = effectiveTemperature(boltzmann_, ts, values, n);
+  return actions[boltzmannSample(values, n, t, rng)];
 }
 
 bool decisionHolds(const LearnConfig& c, const StateSpace& space, int decision_state, int state, int periods) {
@@ -61,31 +92,49 @@ void QLearner::update(const Transition& tr) {
   if (v < UINT32_MAX) ++v;
 }
 
-void QLearner::lambdaReturns(const std::vector<Transition>& episode) {
+std::vector<double> lambdaTargets(const QTable& q, const LearnConfig& c, const std::vector<Transition>& episode) {
   const size_t n = episode.size();
   std::vector<double> target(n);
   double g_next = 0.0;
   for (size_t i = n; i-- > 0;) {
     const Transition& tr = episode[i];
-    const double disc = decisionDiscount(c_, tr.periods);
+    const double disc = decisionDiscount(c, tr.periods);
     double g;
     if (i + 1 == n) {
-      g = tr.reward + (tr.terminal ? 0.0 : disc * q_.maxQ(tr.next_state));
+      g = tr.reward + (tr.terminal ? 0.0 : disc * q.maxQ(tr.next_state));
     } else {
       const Transition& nx = episode[i + 1];
-      g = tr.reward + disc * ((1.0 - c_.lambda) * q_.q(nx.state, nx.action) + c_.lambda * g_next);
+      g = tr.reward + disc * ((1.0 - c.lambda) * q.q(nx.state, nx.action) + c.lambda * g_next);
     }
     target[i] = g;
     g_next = g;
   }
+  return target;
+}
+
+void applyLambdaReturns(QTable& q, const LearnConfig& c, const std::vector<Transition>& episode) {
+  const std::vector<double> target = lambdaTargets(q, c, episode);
+  for (size_t i = episode.size(); i-- > 0;) {
+    const Transition& tr = episode[i];
+    q.set(tr.state, tr.action, (1.0 - c.alpha) * q.q(tr.state, tr.action) + c.alpha * target[i]);
+  }
+}
+
+void QLearner::lambdaReturns(const std::vector<Transition>& episode) {
+  if (c_.alpha_min <= 0.0) {  // a constant rate
+    applyLambdaReturns(q_, c_, episode);
+    return;
+  }
+  const std::vector<double> target = lambdaTargets(q_, c_, episode);
   // The update counts already include this episode's decisions: a pair's k-th occurrence from the
-  // end uses the rate of its (n - k)-th update.
-  std::vector<std::uint32_t> seen(updates_.size(), 0);
-  for (size_t i = n; i-- > 0;) {
+  // end uses the rate of its (n - k)-th update. Counted in a small map over the episode's pairs.
+  std::unordered_map<size_t, std::uint32_t> seen;
+  for (size_t i = episode.size(); i-- > 0;) {
     const Transition& tr = episode[i];
     const size_t k = static_cast<size_t>(tr.state) * static_cast<size_t>(q_.actions()) + static_cast<size_t>(tr.action);
-    const std::uint32_t before = updates_[k] > seen[k] ? updates_[k] - seen[k] - 1 : 0;
-    ++seen[k];
+    std::uint32_t& sk = seen[k];
+    const std::uint32_t before = updates_[k] > sk ? updates_[k] - sk - 1 : 0;
+    ++sk;
     const double alpha = learningRate(c_, before);
     q_.set(tr.state, tr.action, (1.0 - alpha) * q_.q(tr.state, tr.action) + alpha * target[i]);
   }
@@ -147,7 +196,7 @@ EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::S
     ++res.decisions;
     tr.next_state = next;
     tr.reward = decisionReward(learn, r.outcome, tr.periods);
-    tr.terminal = r.outcome == sim::Outcome::Success || r.outcome == sim::Outcome::Collision;
+    tr.terminal = learn.terminalOutcome(r.outcome);
     if (on_transition) on_transition(tr);
     state = next;
     if (r.outcome != sim::Outcome::None) {

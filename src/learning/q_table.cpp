@@ -1,6 +1,7 @@
 #include "yamabico_rl/learning/q_table.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +12,13 @@ QTable::QTable(int states, int actions, double initial)
     : states_(states), actions_(actions), initial_(initial) {
   if (states < 1 || actions < 1) throw std::invalid_argument("a Q table needs at least one state and one action");
   values_.assign(static_cast<size_t>(states) * static_cast<size_t>(actions), initial);
+  allowed_ = allMask();
+}
+
+void QTable::setAllowed(unsigned mask) {
+  mask &= allMask();
+  if (mask == 0) throw std::invalid_argument("an action mask must allow at least one action");
+  allowed_ = mask;
 }
 
 size_t QTable::index(int s, int a) const {
@@ -22,7 +30,12 @@ size_t QTable::index(int s, int a) const {
 
 double QTable::maxQ(int s) const {
   const double* r = row(s);
-  return *std::max_element(r, r + actions_);
+  if (allAllowed()) return *std::max_element(r, r + actions_);
+  double best = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < actions_; ++a) {
+    if (allowed(a)) best = std::max(best, r[a]);
+  }
+  return best;
 }
 
 double QTable::update(int s, int a, double reward, int s_next, bool terminal, double alpha, double gamma) {
@@ -34,13 +47,17 @@ double QTable::update(int s, int a, double reward, int s_next, bool terminal, do
 
 int QTable::greedy(int s, std::mt19937_64* rng) const {
   const double* r = row(s);
-  const double best = *std::max_element(r, r + actions_);
-  if (!rng) return static_cast<int>(std::find(r, r + actions_, best) - r);
+  const double best = maxQ(s);
   int ties = 0;
-  for (int a = 0; a < actions_; ++a) ties += r[a] == best;
+  for (int a = 0; a < actions_; ++a) {
+    if (allowed(a) && r[a] == best) {
+      if (!rng) return a;
+      ++ties;
+    }
+  }
   int pick = std::uniform_int_distribution<int>(0, ties - 1)(*rng);
   for (int a = 0; a < actions_; ++a) {
-    if (r[a] == best && pick-- == 0) return a;
+    if (allowed(a) && r[a] == best && pick-- == 0) return a;
   }
   return 0;  // unreachable
 }

@@ -110,6 +110,7 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
   if (q.states() != prototype.space().size() || q.actions() != kNumActions) {
     throw std::invalid_argument("the Q table does not fit the state space (" + std::to_string(prototype.space().size()) + " x 9)");
   }
+  q.setAllowed(t.learn.actionMask());
   std::vector<std::unique_ptr<Worker>> workers;
   for (int i = 0; i < t.workers; ++i) workers.push_back(std::make_unique<Worker>(setup.sim, prototype));
 

@@ -34,17 +34,19 @@ PolicyAgent::PolicyAgent(const AgentConfig& config, learning::QTable q, int sona
     : c_(config), q_(std::move(q)), space_(vision::kNumVisionStates, sonar_states), memory_(config.vision),
       visits_(static_cast<size_t>(q_.states()), 0) {
   c_.learning.check();
-  if (c_.learn && (c_.learning.lambda > 0.0 || c_.learning.replay_episodes > 0 || c_.learning.alpha_min > 0.0)) {
-    // The node learns with the paper's one-step rule at a constant rate; these options are the
-    // in-process trainer's (learning::QLearner), and learning here with them would silently differ.
+  if (c_.learn && (c_.learning.replay_episodes > 0 || c_.learning.alpha_min > 0.0)) {
+    // The node learns at a constant rate, online (one-step) or at each episode's end (lambda > 0);
+    // these options are the in-process trainer's (learning::QLearner), and learning here with them
+    // would silently differ.
     throw std::invalid_argument(
-        "q_policy's learn mode implements the one-step update at a constant alpha; learning/lambda, "
+        "q_policy's learn mode implements the updates at a constant alpha without replay; "
         "learning/replay_episodes and learning/alpha_min must be 0 (they are options of ./yamabico train)");
   }
   if (q_.states() != space_.size() || q_.actions() != learning::kNumActions) {
     throw std::invalid_argument("the Q table (" + std::to_string(q_.states()) + " x " + std::to_string(q_.actions()) +
                                 ") does not fit the state space (" + std::to_string(space_.size()) + " x 9)");
   }
+  q_.setAllowed(c_.learning.actionMask());
   temperature_ = c_.learn ? learning::scheduledTemperature(c_.learning.boltzmann, 0) : c_.execute_temperature;
 }
 
@@ -279,7 +281,11 @@ void PolicyAgent::lateEvent(const EpisodeInput& e, std::vector<AgentStep>& out) 
   if (undo_.valid) {
     decision_ = undo_.decision;
     if (undo_.updated) {
-      q_.set(undo_.s, undo_.a, undo_.old_q);
+      if (c_.learning.lambda > 0.0) {
+        episode_transitions_.pop_back();
+      } else {
+        q_.set(undo_.s, undo_.a, undo_.old_q);
+      }
       --visits_[static_cast<size_t>(undo_.s)];
       --counters_.updates;
     }
@@ -315,6 +321,7 @@ void PolicyAgent::startEpisode() {
   temperature_ = c_.learn ? learning::scheduledTemperature(c_.learning.boltzmann, episode_) : c_.execute_temperature;
   controller_ = std::make_unique<learning::QController>(q_, c_.learning.boltzmann, temperature_);
   if (c_.learn) controller_->setVisits(&visits_);
+  episode_transitions_.clear();
   episode_started_ = true;
 }
 
@@ -343,7 +350,11 @@ void PolicyAgent::update(int s, int a, double reward, int s_next, bool terminal,
     undo->a = a;
     undo->old_q = q_.q(s, a);
   }
-  q_.update(s, a, reward, s_next, terminal, c_.learning.alpha, learning::decisionDiscount(c_.learning, periods));
+  if (c_.learning.lambda > 0.0) {  // applied at the episode's end (finishEpisode), as learning::QLearner does
+    episode_transitions_.push_back(learning::Transition{s, a, reward, s_next, terminal, periods});
+  } else {
+    q_.update(s, a, reward, s_next, terminal, c_.learning.alpha, learning::decisionDiscount(c_.learning, periods));
+  }
   uint32_t& n = visits_[static_cast<size_t>(s)];  // decisions taken in s: the "visits" temperature schedule
   if (n < UINT32_MAX) ++n;
   ++counters_.updates;
@@ -389,7 +400,7 @@ void PolicyAgent::terminal(AgentStep& step, const EpisodeInput& e) {
   step.action = -1;
   if (decision_.active && e.outcome != sim::Outcome::Reset && e.outcome != sim::Outcome::None) {
     ++decision_.periods;
-    const bool end = e.outcome == sim::Outcome::Success || e.outcome == sim::Outcome::Collision;
+    const bool end = c_.learning.terminalOutcome(e.outcome);
     update(decision_.state, decision_.action, learning::decisionReward(c_.learning, e.outcome, decision_.periods), step.state, end,
            decision_.periods, nullptr);
     step.periods = decision_.periods;
@@ -417,6 +428,11 @@ void PolicyAgent::first(AgentStep& step) {
 }
 
 void PolicyAgent::finishEpisode(const EpisodeInput& e) {
+  if (!episode_transitions_.empty()) {
+    learning::applyLambdaReturns(q_, c_.learning, episode_transitions_);
+    episode_transitions_.clear();
+    dirty_ = true;
+  }
   ++counters_.episodes;
   switch (e.outcome) {
     case sim::Outcome::Success: ++counters_.successes; break;

@@ -478,21 +478,92 @@ TEST(PolicyAgent, ApproximatePairingForRealTime) {
 
 TEST(PolicyAgent, LearnModeRefusesTheTrainersOnlyOptions) {
   const int sonar_states = 96 + 128;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 2; ++k) {
     AgentConfig c;
     c.learn = true;
-    if (k == 0) c.learning.lambda = 0.9;
-    if (k == 1) c.learning.replay_episodes = 5;
-    if (k == 2) c.learning.alpha_min = 0.05;
+    if (k == 0) c.learning.replay_episodes = 5;
+    if (k == 1) c.learning.alpha_min = 0.05;
     try {
       PolicyAgent agent(c, learning::QTable(11 * sonar_states, 9), sonar_states);
       ADD_FAILURE() << "option " << k << " accepted in learn mode";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("one-step"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("constant alpha"), std::string::npos) << e.what();
     }
     c.learn = false;  // executing a table learned with them is fine
     EXPECT_NO_THROW(PolicyAgent(c, learning::QTable(11 * sonar_states, 9), sonar_states));
   }
+}
+
+// lambda > 0: nothing changes during the episode; at its end every decision moves towards its
+// lambda-return (learning::applyLambdaReturns, as the in-process trainer does).
+TEST(PolicyAgent, LearnModeWithLambdaAppliesTheReturnsAtTheEpisodesEnd) {
+  const int sonar_states = 96 + 128;
+  learning::StateSpace sp(11, sonar_states);
+  AgentConfig c;
+  c.learn = true;
+  c.learning.alpha = 0.5;
+  c.learning.gamma = 0.9;
+  c.learning.discount_per_period = false;
+  c.learning.lambda = 0.5;
+  c.learning.repeat_until_change = false;
+  PolicyAgent agent(c, learning::QTable(11 * sonar_states, 9), sonar_states);
+  agent.addVision(vis(1.0, 4));
+  const int a0 = agent.addSonar(son(1.0, 10)).at(0).action;
+  agent.addVision(vis(1.2, 5));
+  const int a1 = agent.addSonar(son(1.2, 10)).at(0).action;
+  EXPECT_EQ(agent.counters().updates, 1u);  // counted ...
+  EXPECT_EQ(agent.table().touched(), 0);    // ... not applied yet
+  agent.addEpisode(ev(1.4, 0, sim::Outcome::Success));
+  agent.addVision(vis(1.4, 3));
+  agent.addSonar(son(1.4, 10));
+  // G1 = 1 (terminal); G0 = 0 + 0.9 ((1 - 0.5) Q(s1, a1) + 0.5 G1) = 0.45 with Q(s1, a1) = 0 before.
+  EXPECT_DOUBLE_EQ(agent.table().q(sp.index(5, 10), a1), 0.5);
+  EXPECT_DOUBLE_EQ(agent.table().q(sp.index(4, 10), a0), 0.5 * 0.45);
+  EXPECT_EQ(agent.table().touched(), 2);
+}
+
+// timeout_terminal: a timeout ends the episode in a state of value 0 instead of bootstrapping.
+TEST(PolicyAgent, TimeoutTerminalStopsTheBootstrapOfATimeout) {
+  const int sonar_states = 96 + 128;
+  learning::StateSpace sp(11, sonar_states);
+  for (const bool terminal : {false, true}) {
+    AgentConfig c;
+    c.learn = true;
+    c.learning.alpha = 0.5;
+    c.learning.gamma = 0.9;
+    c.learning.discount_per_period = false;
+    c.learning.repeat_until_change = false;
+    c.learning.timeout_terminal = terminal;
+    learning::QTable q(11 * sonar_states, 9);
+    q.set(sp.index(5, 10), 8, 1.0);  // the state the timeout stops in has a value
+    PolicyAgent agent(c, q, sonar_states);
+    agent.addVision(vis(1.0, 4));
+    const int a = agent.addSonar(son(1.0, 10)).at(0).action;
+    agent.addEpisode(ev(1.2, 0, sim::Outcome::Timeout));
+    agent.addVision(vis(1.2, 5));
+    agent.addSonar(son(1.2, 10));
+    EXPECT_DOUBLE_EQ(agent.table().q(sp.index(4, 10), a), terminal ? 0.0 : 0.5 * 0.9 * 1.0) << terminal;
+  }
+}
+
+// reverse_actions false: the three backward moves are never commanded, even where they are best.
+TEST(PolicyAgent, WithoutReverseActionsTheBackwardMovesAreNeverCommanded) {
+  const int sonar_states = 96 + 128;
+  learning::StateSpace sp(11, sonar_states);
+  learning::QTable q(11 * sonar_states, 9);
+  q.set(sp.index(4, 10), 0, 0.9);  // Bw/Bw
+  q.set(sp.index(4, 10), 6, 0.3);  // Fw/Bw, a turn in place: allowed
+  AgentConfig c;
+  c.learn = false;
+  c.learning.repeat_until_change = false;
+  c.learning.reverse_actions = false;
+  PolicyAgent agent(c, q, sonar_states);
+  agent.addVision(vis(1.0, 4));
+  EXPECT_EQ(agent.addSonar(son(1.0, 10)).at(0).action, 6);
+  c.learning.reverse_actions = true;
+  PolicyAgent all(c, q, sonar_states);
+  all.addVision(vis(1.0, 4));
+  EXPECT_EQ(all.addSonar(son(1.0, 10)).at(0).action, 0);
 }
 
 TEST(PolicyAgent, LearnModeStopsAtMaxEpisodesAndUpdatesOnTheTerminalState) {

@@ -67,6 +67,33 @@ TEST(QTable, GreedyPicksTheMaximumAndBreaksTiesUniformly) {
   for (int c : counts) EXPECT_NEAR(c, 1000, 150);
 }
 
+TEST(QTable, AMaskTakesActionsOutOfTheMaximumAndTheGreedyChoice) {
+  QTable q(2, 9);
+  q.set(0, 0, 0.9);  // the best value, but masked out below
+  q.set(0, 3, 0.7);  // masked out too
+  q.set(0, 5, 0.4);
+  q.set(1, 0, 0.5);  // state 1: only masked actions are non-zero
+  EXPECT_TRUE(q.allAllowed());
+  EXPECT_DOUBLE_EQ(q.maxQ(0), 0.9);
+  q.setAllowed(0x1FFu & ~((1u << 0) | (1u << 1) | (1u << 3)));
+  EXPECT_FALSE(q.allAllowed());
+  EXPECT_FALSE(q.allowed(0));
+  EXPECT_TRUE(q.allowed(2));
+  EXPECT_DOUBLE_EQ(q.maxQ(0), 0.4);
+  EXPECT_EQ(q.greedy(0), 5);
+  EXPECT_DOUBLE_EQ(q.maxQ(1), 0.0);
+  EXPECT_EQ(q.greedy(1), 2);  // lowest allowed index among the ties
+  std::mt19937_64 rng(4);
+  int counts[9] = {0};
+  for (int i = 0; i < 6000; ++i) ++counts[q.greedy(1, &rng)];
+  for (int a : {0, 1, 3}) EXPECT_EQ(counts[a], 0);
+  for (int a : {2, 4, 5, 6, 7, 8}) EXPECT_NEAR(counts[a], 1000, 150);
+  // the update bootstraps from the allowed maximum: 0.5 * (0 + 0.9 * 0.4)
+  EXPECT_NEAR(q.update(1, 8, 0.0, 0, false, 0.5, 0.9), 0.18, 1e-12);
+  EXPECT_THROW(q.setAllowed(0), std::invalid_argument);
+  EXPECT_THROW(q.setAllowed(1u << 9), std::invalid_argument);  // no action of the table
+}
+
 TEST(Boltzmann, ProbabilitiesAreTheSoftmaxAndStableAtExtremes) {
   const double q[3] = {1.0, 2.0, 3.0};
   double p[3];

@@ -159,6 +159,12 @@ TEST(QLearner, LambdaReturnsOnHandComputedValues) {
   EXPECT_NEAR(q.q(2, 8), 0.2 + 0.5 * (1.0 - 0.2), 1e-12);
   EXPECT_NEAR(q.q(1, 4), 0.4 + 0.5 * (g1 - 0.4), 1e-12);
   EXPECT_NEAR(q.q(0, 1), 0.5 * g0, 1e-12);
+  // The policy node's learn mode applies an episode with the free function: the same table.
+  QTable q2(3, 9);
+  q2.set(1, 4, 0.4);
+  q2.set(2, 8, 0.2);
+  applyLambdaReturns(q2, c, ep);
+  EXPECT_TRUE(q2 == q);
   // A timeout bootstraps on the best value of the state it stopped in: G = r + g max_a Q(s', a).
   QTable t(2, 9);
   t.set(1, 3, 0.5);
@@ -167,6 +173,51 @@ TEST(QLearner, LambdaReturnsOnHandComputedValues) {
   lt.update(to[0]);
   lt.endEpisode(to);
   EXPECT_NEAR(t.q(0, 0), 0.5 * 0.9 * 0.5, 1e-12);
+}
+
+TEST(LearnConfig, WithoutReverseActionsTheThreeBackwardMovesAreMasked) {
+  LearnConfig c;
+  EXPECT_EQ(c.actionMask(), 0x1FFu);  // the paper: all 9
+  c.reverse_actions = false;
+  const unsigned m = c.actionMask();
+  for (int a = 0; a < kNumActions; ++a) {
+    const std::string name = actionName(a);
+    const bool backward = name == "Bw/Bw" || name == "Bw/St" || name == "St/Bw";
+    EXPECT_EQ(((m >> a) & 1u) == 0, backward) << name;
+  }
+}
+
+TEST(LearnConfig, TimeoutTerminalDecidesWhetherATimeoutBootstraps) {
+  LearnConfig c;
+  EXPECT_TRUE(c.terminalOutcome(sim::Outcome::Success));
+  EXPECT_TRUE(c.terminalOutcome(sim::Outcome::Collision));
+  EXPECT_FALSE(c.terminalOutcome(sim::Outcome::Timeout));
+  EXPECT_FALSE(c.terminalOutcome(sim::Outcome::None));
+  c.timeout_terminal = true;
+  EXPECT_TRUE(c.terminalOutcome(sim::Outcome::Timeout));
+  EXPECT_FALSE(c.terminalOutcome(sim::Outcome::None));
+  EXPECT_FALSE(c.terminalOutcome(sim::Outcome::Reset));
+}
+
+TEST(QController, SamplingNeverPicksAMaskedAction) {
+  QTable q(1, 9);
+  q.set(0, 0, 1.0);  // by far the best, but masked
+  q.set(0, 8, 0.5);
+  LearnConfig c;
+  c.reverse_actions = false;
+  q.setAllowed(c.actionMask());
+  QController ctl(q, BoltzmannConfig(), 0.2);
+  Observation obs;
+  obs.state = 0;
+  std::mt19937_64 rng(9);
+  int counts[9] = {0};
+  for (int i = 0; i < 6000; ++i) ++counts[ctl.act(obs, rng)];
+  for (int a : {0, 1, 3}) EXPECT_EQ(counts[a], 0);
+  // the softmax over the 6 allowed: exp(0.5 / 0.2) against 5 x exp(0)
+  const double p8 = std::exp(2.5) / (std::exp(2.5) + 5.0);
+  EXPECT_NEAR(counts[8] / 6000.0, p8, 0.03);
+  ctl.setTemperature(0.0);
+  EXPECT_EQ(ctl.act(obs, rng), 8);
 }
 
 TEST(QController, VisitsScheduleGivesEachStateItsOwnTemperature) {

@@ -17,7 +17,11 @@
  * alpha_min > 0 the sample-average rate max(alpha_min, min(alpha, 1 / (n + 1))) of the n-th update
  * of that (s, a) (learningRate()): the first updates average quickly, later ones settle.
  * A success or a collision ends the episode in a terminal state (value 0); a timeout does not (the
- * state it stopped in still has its value).
+ * state it stopped in still has its value) unless timeout_terminal is set (an option: then a timeout
+ * is worth 0 too, so that an aliased loop that runs out of time is not credited with the value of
+ * the states it loops through). With reverse_actions false (an option) the three actions that drive
+ * backwards (Bw/Bw, Bw/St, St/Bw) are masked out of the table (QTable::setAllowed): the 7 front
+ * sonars see nothing behind the robot.
  */
 #include <cstdint>
 #include <deque>
@@ -50,6 +54,8 @@ struct LearnConfig {
   std::string repeat_scope = "state"; //!< what ends a repeated action: "state" or "vision_zone" (file comment)
   int replay_episodes = 0;            //!< after each episode, re-apply the last K episodes' updates (QLearner); 0: the paper
   double lambda = 0.0;                //!< 0: one-step Q-learning online (the paper); > 0: episodic lambda-returns (QLearner)
+  bool timeout_terminal = false;      //!< a timeout ends the episode in a state of value 0 (the paper: not said)
+  bool reverse_actions = true;        //!< false: Bw/Bw, Bw/St and St/Bw are never chosen (the paper: all 9 actions)
   BoltzmannConfig boltzmann;
 
   template <class V>
@@ -66,8 +72,14 @@ struct LearnConfig {
     v("repeat_scope", repeat_scope, 0, 0, "state (any state change ends a repeated action) or vision_zone (far-zone node changes do not)");
     v("replay_episodes", replay_episodes, 0, 100000, "after each episode replay the last K episodes backwards (paper: 0)");
     v("lambda", lambda, 0.0, 1.0, "0: one-step Q-learning, online (the paper); > 0: at each episode end, every decision moves towards its lambda-return (Sarsa(lambda), offline)");
+    v("timeout_terminal", timeout_terminal, 0, 1, "a timeout ends the episode in a state of value 0 (false: bootstrap from it)");
+    v("reverse_actions", reverse_actions, 0, 1, "false: the three actions that drive backwards (Bw/Bw, Bw/St, St/Bw) are never chosen");
     boltzmann.visit(v);
   }
+  /** @brief The actions a policy may choose (QTable::setAllowed): all 9, or without the reversing three. */
+  unsigned actionMask() const;
+  /** @brief Whether a decision that ended with `outcome` ends in a terminal state (value 0). */
+  bool terminalOutcome(sim::Outcome outcome) const;
   /** @brief Refuses unknown names (repeat_scope, boltzmann/schedule) with yamabico_rl::ParamError. */
   void check() const;
 };
@@ -176,6 +188,18 @@ class QLearner {
   std::vector<std::uint32_t> updates_;
   std::deque<std::vector<Transition>> memory_;  //!< the last replay_episodes episodes, newest last
 };
+
+/**
+ * @brief The lambda-return of every decision of an episode (QLearner's formula above), from the
+ * table as it is; c.lambda, gamma and discount_per_period are read.
+ */
+std::vector<double> lambdaTargets(const QTable& q, const LearnConfig& c, const std::vector<Transition>& episode);
+/**
+ * @brief Offline Sarsa(lambda) at a constant rate c.alpha: each decision's Q(s, a) moves towards its
+ * lambda-return, from the last decision to the first. QLearner (alpha_min = 0) and the policy node's
+ * learn mode both apply an episode this way.
+ */
+void applyLambdaReturns(QTable& q, const LearnConfig& c, const std::vector<Transition>& episode);
 
 /** @brief Learning rate of the update of an (s, a) that was updated `updates` times before. */
 double learningRate(const LearnConfig& c, std::uint64_t updates);

@@ -3,7 +3,8 @@
  * @file policy_ros.h
  * @brief Node `q_policy`: combines the vision state (target_tracker) and the sonar state
  * (sonar_quantizer) into one of 2464 states and drives the wheels by a Q table, greedy (execute)
- * or learning (Boltzmann + one-step Q-learning), with exactly the decision structure of
+ * or learning (Boltzmann + the one-step Q update online, or with learning/lambda > 0 the
+ * lambda-returns at each episode's end), with exactly the decision structure of
  * learning::runEpisode, so that learning through the lockstep graph gives the same Q table as
  * learning::learn in one process (test/ros/test_equivalence.cpp).
  *
@@ -331,6 +332,7 @@ class PolicyAgent {
   learning::QTable q_;
   learning::StateSpace space_;
   vision::VisionState memory_;
+  std::vector<learning::Transition> episode_transitions_;  //!< lambda > 0: this episode's decisions, applied at its end
   std::vector<uint32_t> visits_;  //!< decisions taken per state (updates applied), as learning::learn counts them
 
   // exact pairing
