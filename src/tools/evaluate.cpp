@@ -1,5 +1,8 @@
 // yamabico_evaluate: runs a controller, without learning, on every scenario of a file.
 #include "cli.h"
+
+#include <algorithm>
+
 #include "yamabico_rl/learning/baseline.h"
 #include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/train_setup.h"
@@ -34,6 +37,8 @@ static const char* kUsage =
     "  learned (default): the policy's table, greedy (T = 0, the default) or Boltzmann sampling at T;\n"
     "  the simulator and perception are configured as the policy was trained.\n"
     "  baseline: the hand-written controller (learning/baseline.h) under the package's configs.\n"
+    "  by_kind: the rates per kind of scenario: clear (the obstacle not between robot and target),\n"
+    "  between_visible (between, part of the target in line of sight from the start), between_hidden.\n"
     "  --verbose: one JSON line per scenario; --trace: every decision on stderr.\n";
 
 int main(int argc, char** argv) {
@@ -63,6 +68,7 @@ int main(int argc, char** argv) {
     learning::LearnConfig decision = setup.train.learn;  // the decision structure the policy was trained with
     std::unique_ptr<learning::Controller> controller;
     if (kind == "learned") {
+      policy.q.setAllowed(setup.train.learn.actionMask());
       controller = std::make_unique<learning::QController>(policy.q, setup.train.learn.boltzmann, temperature);
     } else {
       controller = std::make_unique<learning::BaselineController>(learning::BaselineConfig(), setup.quantizer.first_sonar);
@@ -71,6 +77,11 @@ int main(int argc, char** argv) {
     const uint64_t seed = static_cast<uint64_t>(args.integer("seed", 1));
     long long success = 0, collision = 0, timeout = 0, wall = 0, obstacle = 0;
     double steps = 0, ratio = 0;
+    // Per kind of scenario: the obstacle not on the line from robot to target ("clear"), on it with
+    // part of the target in line of sight from the start ("between_visible"), or hiding it all
+    // ("between_hidden"; sim::obstacleBetween, sim::visibleShare).
+    const char* kKinds[3] = {"clear", "between_visible", "between_hidden"};
+    long long kind_n[3] = {0, 0, 0}, kind_success[3] = {0, 0, 0}, kind_collision[3] = {0, 0, 0};
     for (size_t i = 0; i < scenarios.size(); ++i) {
       std::mt19937_64 rng(streamSeed(seed, i, kStreamEvaluation));
       Tracer tracer(*controller, world);
@@ -79,13 +90,17 @@ int main(int argc, char** argv) {
       const learning::EpisodeResult r = learning::runEpisode(world, perception, scenarios[i], c, rng, decision);
       success += r.outcome == sim::Outcome::Success;
       collision += r.outcome == sim::Outcome::Collision;
+      const int k = !sim::obstacleBetween(scenarios[i], setup.sim) ? 0 : sim::visibleShare(scenarios[i], setup.sim) > 0.0 ? 1 : 2;
+      ++kind_n[k];
+      kind_success[k] += r.outcome == sim::Outcome::Success;
+      kind_collision[k] += r.outcome == sim::Outcome::Collision;
       timeout += r.outcome == sim::Outcome::Timeout;
       wall += r.outcome == sim::Outcome::Collision && r.touched_wall;
       obstacle += r.outcome == sim::Outcome::Collision && r.touched_obstacle;
       steps += r.steps;
       ratio += r.path_length / r.shortest;
       if (args.has("verbose")) {
-        std::cout << nlohmann::json{{"scenario", i}, {"outcome", sim::outcomeName(r.outcome)}, {"steps", r.steps},
+        std::cout << nlohmann::json{{"scenario", i}, {"kind", kKinds[k]}, {"outcome", sim::outcomeName(r.outcome)}, {"steps", r.steps},
                                     {"decisions", r.decisions}, {"path_ratio", r.path_length / r.shortest}}.dump() << "\n";
       }
     }
@@ -94,6 +109,10 @@ int main(int argc, char** argv) {
                      {"success_rate", success / n}, {"collision_rate", collision / n}, {"timeout_rate", timeout / n},
                      {"wall_collision_rate", wall / n}, {"obstacle_collision_rate", obstacle / n},
                      {"mean_steps", steps / n}, {"mean_path_ratio", ratio / n}};
+    for (int k = 0; k < 3; ++k) {
+      const double m = static_cast<double>(std::max(1LL, kind_n[k]));
+      j["by_kind"][kKinds[k]] = {{"scenarios", kind_n[k]}, {"success_rate", kind_success[k] / m}, {"collision_rate", kind_collision[k] / m}};
+    }
     if (have_policy) j["policy"] = policy_dir;
     std::cout << j.dump() << "\n";
     return 0;
