@@ -81,6 +81,17 @@ TEST(TrainEquivalence, LockstepGraphLearnsTheInProcessTable) {
     }
     max_diff = std::max(max_diff, d);
   }
+  // the rule the launch file asked for is the one both learned with
+  double expect_lambda = -1.0;
+  bool expect_timeout = false, expect_reverse = true;
+  ASSERT_TRUE(pnh.getParam("expect_lambda", expect_lambda));
+  ASSERT_TRUE(pnh.getParam("expect_timeout_terminal", expect_timeout));
+  ASSERT_TRUE(pnh.getParam("expect_reverse_actions", expect_reverse));
+  EXPECT_EQ(setup.train.learn.lambda, expect_lambda);
+  EXPECT_EQ(setup.train.learn.timeout_terminal, expect_timeout);
+  EXPECT_EQ(setup.train.learn.reverse_actions, expect_reverse);
+  std::printf("learning rule: lambda %g, timeout_terminal %d, reverse_actions %d\n", setup.train.learn.lambda,
+              setup.train.learn.timeout_terminal, setup.train.learn.reverse_actions);
   std::printf("in-process: %lld entries touched, %d successes in %lld episodes; graph: %lld touched; %lld differ "
               "(max %.3g)\n", q.touched(), successes, summary.episodes, graph.q.touched(), differ, max_diff);
   EXPECT_GT(q.touched(), 100) << "the run should make many entries non-zero";
