@@ -1,7 +1,7 @@
 # Node q_policy (launch/q_policy.launch loads this into its private namespace; in learn mode it
 # loads config/train.yaml too, for seed, max_episodes, window, target_success and learning/...).
 # include/yamabico_rl/ros/policy_ros.h documents the topics and the ordering rules.
-mode: execute              # execute: greedy over the table; learn: Boltzmann sampling + one-step Q-learning
+mode: execute              # execute: greedy over the table; learn: Boltzmann sampling + the learning/* update
 policy: ""                 # policy directory (./yamabico train --out DIR); empty: an all-zero table (learn mode only)
 map_file: ""               # the sonar_quantizer's Kohonen map: required without a policy; with one, it must be the policy's map
 save_dir: ""               # learn mode: the policy directory the table is written to (required in learn mode)

@@ -5,7 +5,7 @@
 seed: 1                       # seeds exploration, the map, scenarios and action sampling
 workers: 1                    # parallel episode workers (1: every decision updates the table at once)
 exploration_steps: 60000      # random-exploration control periods whose far-zone readings train the map
-max_episodes: 12000           # limit; an episode count (not wall time) keeps a run deterministic
+max_episodes: 24000           # limit; an episode count (not wall time) keeps a run deterministic
 max_seconds: 600.0            # [s] wall-time limit (a safety net: on a loaded machine it would cut the run short)
 window: 100                   # full-task trials in the moving success window (the stop rule)
 target_success: 0.95          # stop when the window's success rate exceeds this (paper: 95 %)
@@ -32,8 +32,12 @@ learning:
   step_reward: 0.0            # reward per control period; < 0 is a cost of time (the paper: 0)
   initial_q: 0.0              # initial value of every Q(s, a) (the paper: e.g. all zeros); > 0 is optimistic
   replay_episodes: 0          # > 0: after each episode replay the last K episodes backwards (the paper: 0)
-  lambda: 0.0                 # > 0: at each episode end move every decision towards its lambda-return
-                              # (offline Sarsa(lambda); the in-process trainer only; the paper: 0, one-step)
+  lambda: 0.95                # > 0: at each episode end move every decision towards its lambda-return
+                              # (offline Sarsa(lambda), Loch and Singh 1998); 0: one-step Q-learning online (the paper)
+  timeout_terminal: true      # a timeout ends the episode in a state of value 0, like a collision; false: the
+                              # state it stopped in keeps its value (bootstrap; the paper does not say)
+  reverse_actions: false      # false: Bw/Bw, Bw/St and St/Bw are never chosen (the 7 front sonars see nothing
+                              # behind); the turns in place stay; true: all 9 actions (the paper)
   boltzmann:
     schedule: visits          # visits: each state's temperature decays with the decisions taken in it;
                               # episodes: one temperature for all states, decaying per episode

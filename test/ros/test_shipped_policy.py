@@ -7,8 +7,9 @@ then 10 with one.
 It checks that the graph does exactly what the in-process evaluation (`yamabico_evaluate`, the same
 core objects, the same seed) does with the same policy on the same scenarios -- the same outcome
 after the same number of control periods, scenario by scenario -- and that the policy reaches the
-target in at least `min_clear_successes` of the 10 scenarios without an obstacle in the way. It
-prints how many of the 10 with the obstacle in the way it reaches (issue 5 asks for 9; see
+target in at least `min_clear_successes` of the 10 scenarios without an obstacle in the way and in
+at least `min_in_way_successes` of the 10 with it. Issue 5 asks for 9 of 10 with the obstacle in the
+way; the launch file sets what the shipped policy reaches today, as a floor against regressions (see
 docs/LEARNING.md for where that stands).
 """
 import json
@@ -35,6 +36,7 @@ class ShippedPolicy(unittest.TestCase):
         policy = rospy.get_param("~policy")
         seed = int(rospy.get_param("~seed", 1))
         min_clear = int(rospy.get_param("~min_clear_successes", 9))
+        min_in_way = int(rospy.get_param("~min_in_way_successes", 9))
         timeout = float(rospy.get_param("~timeout", 200.0))
         with open(scenarios) as f:
             count = len(yaml.safe_load(f))
@@ -77,6 +79,7 @@ class ShippedPolicy(unittest.TestCase):
         in_way = sum(1 for e in graph[10:] if e[1] == "success")
         print("shipped policy through the graph: %d/10 without the obstacle in the way, %d/10 with it" % (clear, in_way))
         self.assertGreaterEqual(clear, min_clear)
+        self.assertGreaterEqual(in_way, min_in_way)
 
 
 if __name__ == "__main__":

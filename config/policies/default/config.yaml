@@ -91,10 +91,10 @@ som:
     history_points: 10
     history_samples: 2000
 train:
-  seed: 2
+  seed: 4
   workers: 1
   exploration_steps: 60000
-  max_episodes: 12000
+  max_episodes: 24000
   max_seconds: 600
   window: 100
   target_success: 0.94999999999999996
@@ -118,7 +118,9 @@ train:
     initial_q: 0
     repeat_scope: vision_zone
     replay_episodes: 0
-    lambda: 0
+    lambda: 0.94999999999999996
+    timeout_terminal: true
+    reverse_actions: false
     boltzmann:
       t_start: 0.10000000000000001
       t_decay: 0.98999999999999999
