@@ -132,11 +132,14 @@ void HostLink::tryOpen(Clock::time_point now) {
   std::string err;
   if (!port_.open(cfg_.port, cfg_.baud, &err)) {
     ++stats_.open_failures;
+    ++open_failures_in_row_;
     last_error_ = err;
     next_open_ = now + span(backoff_);
     backoff_ = std::min(2.0 * backoff_, cfg_.reconnect_max);
+    if (cb_.on_open_failed) cb_.on_open_failed(err, open_failures_in_row_);
     return;
   }
+  open_failures_in_row_ = 0;
   ++stats_.opens;
   port_failed_ = false;
   decoder_.clear();

@@ -72,6 +72,15 @@ BaseRos::BaseRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_pr
   cb.on_odometry = [this](const base::Odometry& o, base::HostLink::Clock::time_point) { onOdometry(o); };
   cb.on_sonar = [this](const base::Sonar& s, base::HostLink::Clock::time_point) { onSonar(s); };
   cb.on_error = [this](const base::Error& e) { onBaseError(e); };
+  cb.on_open_failed = [this](const std::string& err, long long failures) {
+    // the first failure in a row at once (a missing device, a wrong ~port, no permission), then a
+    // reminder every 10 s while it lasts; /diagnostics has it too
+    if (failures == 1) {
+      ROS_ERROR("yamabico_base: %s; retrying with back-off (~port is '%s')", err.c_str(), cfg_.link.port.c_str());
+    } else {
+      ROS_WARN_THROTTLE(10.0, "yamabico_base: %s (%lld attempts so far)", err.c_str(), failures);
+    }
+  };
   link_ = std::make_unique<base::HostLink>(cfg_.link, cb);
   ROS_INFO("yamabico_base: port %s at %d baud (8N1), command watchdog %.2f s, base watchdog %.2f s", cfg_.link.port.c_str(),
            cfg_.link.baud, cfg_.link.cmd_timeout, cfg_.link.base_watchdog);

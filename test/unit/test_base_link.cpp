@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "yamabico_rl/base/emulator.h"
 #include "yamabico_rl/base/host_link.h"
@@ -242,10 +244,20 @@ TEST(HostLinkConfig, BadValuesAreRefused) {
 TEST(HostLinkPort, MissingDeviceIsAnErrorNotACrash) {
   HostLinkConfig c;
   c.port = "/nonexistent/ttyUSB9";
-  HostLink h(c);
-  h.process(Clock::now());
+  std::vector<std::pair<std::string, long long>> failed;  // what the node logs
+  HostLink::Callbacks cb;
+  cb.on_open_failed = [&](const std::string& e, long long n) { failed.emplace_back(e, n); };
+  HostLink h(c, cb);
+  const Clock::time_point t0 = Clock::now();
+  h.process(t0);
   EXPECT_EQ(h.state(), LinkState::kClosed);
   EXPECT_NE(h.lastError().find("/nonexistent/ttyUSB9"), std::string::npos);
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0].first, h.lastError());
+  EXPECT_EQ(failed[0].second, 1);
+  h.process(t0 + std::chrono::seconds(60));  // past the back-off: a second attempt, counted in a row
+  ASSERT_EQ(failed.size(), 2u);
+  EXPECT_EQ(failed[1].second, 2);
   c.port = "/dev/null";  // not a terminal
   HostLink h2(c);
   h2.process(Clock::now());

@@ -104,6 +104,8 @@ class HostLink {
     std::function<void(const Status&)> on_status;
     std::function<void(const Error&)> on_error;
     std::function<void(const WheelCmd&, Clock::time_point written)> on_command_sent;
+    /** The port could not be opened (missing device, no permission...); `failures` in a row so far. */
+    std::function<void(const std::string& error, long long failures)> on_open_failed;
   };
 
   /** @brief Checks the config (throws ParamError); the port is opened by the first process(). */
@@ -162,6 +164,7 @@ class HostLink {
   std::vector<uint8_t> out_;
   LinkState state_ = LinkState::kClosed;
   std::string last_error_;
+  long long open_failures_in_row_ = 0;
   bool port_failed_ = false;
   std::string port_failure_;
   LinkStats stats_;
