@@ -86,4 +86,22 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
   }
 }
 
+void makeDirectories(const std::string& dir) {
+  std::string path;
+  size_t pos = 0;
+  while (pos <= dir.size()) {
+    const size_t next = dir.find('/', pos);
+    const size_t end = next == std::string::npos ? dir.size() : next;
+    path = dir.substr(0, end);
+    pos = end + 1;
+    if (path.empty() || path.back() == '/') continue;  // the root, or a doubled slash
+    if (mkdir(path.c_str(), 0755) == 0) continue;
+    const int err = errno;
+    struct stat st;
+    if (err == EEXIST && stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) continue;
+    throw std::runtime_error("cannot create directory '" + path + "': " +
+                             (err == EEXIST ? std::string("it exists and is not a directory") : std::string(std::strerror(err))));
+  }
+}
+
 }  // namespace yamabico_rl

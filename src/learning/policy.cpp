@@ -50,7 +50,11 @@ std::string contentHash(const std::string& bytes) {
 
 void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap& map, int vision_states,
                 const std::string& config_yaml, const std::string& summary_json) {
-  if (mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) throw PolicyError("cannot create policy directory '" + dir + "'");
+  try {
+    makeDirectories(dir);
+  } catch (const std::runtime_error& e) {
+    throw PolicyError(std::string("cannot create the policy directory: ") + e.what());
+  }
   const int sonar_states = map.nodeCount() + 128;
   if (q.states() != vision_states * sonar_states) throw PolicyError("the Q table does not fit the map's state space");
   const std::string map_text = sonar::somMapToString(map);

@@ -475,20 +475,6 @@ struct NodeParams {
   }
 };
 
-void makeDirs(const std::string& dir) {
-  std::string path;
-  std::stringstream ss(dir);
-  std::string part;
-  if (!dir.empty() && dir[0] == '/') path = "/";
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    path += part + "/";
-    if (mkdir(path.c_str(), 0755) != 0 && errno != EEXIST) {
-      throw std::runtime_error("cannot create directory '" + path + "': " + std::strerror(errno));
-    }
-  }
-}
-
 std::string stateLabel(const AgentStep& s, int first_near) {
   std::ostringstream os;
   os << vision::stateShortName(s.vision) << " | ";
@@ -552,7 +538,7 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
                        "false (easy missions are the in-process trainer's)");
     }
     try {
-      makeDirs(cfg_.save_dir);
+      makeDirectories(cfg_.save_dir);
     } catch (const std::exception& e) {
       throw ParamError(pname("save_dir") + ": " + e.what());
     }
@@ -991,7 +977,7 @@ bool PolicyRos::save() {
   if (cfg_.mode != "learn") return false;
   if (saved_ && !agent_->dirty() && curve_.size() == saved_curve_rows_) return true;
   try {
-    makeDirs(cfg_.save_dir);
+    makeDirectories(cfg_.save_dir);
     writeFileAtomically(cfg_.save_dir + "/learning_curve.csv", curveCsv());
     learning::savePolicy(cfg_.save_dir, agent_->table(), map_, vision::kNumVisionStates,
                          learning::trainSetupToYaml(setup_), summaryJson());

@@ -36,14 +36,9 @@ int main(int argc, char** argv) {
     if (args.has("max-episodes")) setup.train.max_episodes = args.integer("max-episodes", 1);
     checkParams(setup.train);
     const std::string out = args.str("out", "policy");
-    // The parents of the policy directory (config/policies/ on a fresh checkout); savePolicy makes the last one.
-    for (size_t i = out.find('/', 1); i != std::string::npos; i = out.find('/', i + 1)) {
-      const std::string parent = out.substr(0, i);
-      struct stat ps;
-      if (stat(parent.c_str(), &ps) != 0 && mkdir(parent.c_str(), 0755) != 0) {
-        throw std::runtime_error("cannot create directory '" + parent + "'");
-      }
-    }
+    // The policy directory and its parents (config/policies/ on a fresh checkout), before training:
+    // a bad --out fails at once, not after the run.
+    makeDirectories(out);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
 

@@ -229,6 +229,21 @@ TEST(AtomicFile, ReplacesWholeFilesAndLeavesNoTemporaries) {
   EXPECT_THROW(writeFileAtomically("", "x"), std::runtime_error);
 }
 
+TEST(AtomicFile, MakeDirectoriesCreatesEveryMissingParent) {
+  TempDir dir;
+  makeDirectories(dir.file("a/b//c/"));  // a doubled and a trailing slash are fine
+  writeFileAtomically(dir.file("a/b/c/x.txt"), "x");
+  EXPECT_EQ(readAll(dir.file("a/b/c/x.txt")), "x");
+  EXPECT_NO_THROW(makeDirectories(dir.file("a/b")));  // existing: nothing to do
+  writeFileAtomically(dir.file("file"), "y");
+  try {
+    makeDirectories(dir.file("file/sub"));
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ExplorationCsv, ReadsTheExploreFormatByColumnName) {
   TempDir dir;
   const std::string path = dir.file("e.csv");

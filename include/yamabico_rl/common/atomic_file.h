@@ -21,4 +21,12 @@ namespace yamabico_rl {
  */
 void writeFileAtomically(const std::string& path, const std::string& bytes);
 
+/**
+ * @brief Creates directory @p dir and every missing parent (mode 0755), like `mkdir -p`; existing ones
+ * are fine. The policy savers (trainer, q_policy) call it before writing.
+ * @throws std::runtime_error naming the directory that could not be made and the system error, also
+ *         when a path component exists but is not a directory.
+ */
+void makeDirectories(const std::string& dir);
+
 }  // namespace yamabico_rl
