@@ -918,9 +918,15 @@ void PolicyRos::publishStatus(const AgentStep& st) {
       os << learning::actionName(st.action) << (st.role == AgentStep::Role::kHold ? " (held)" : "") << "  Q "
          << std::setprecision(3) << q.q(st.state, st.action);
     }
-    if (st.state >= 0 && st.state < q.states()) {  // the 9 values, in the action order of the legend
+    if (st.state >= 0 && st.state < q.states()) {  // the 9 values, in the action order of the legend; "-": masked
       os << "\nQ";
-      for (int b = 0; b < q.actions(); ++b) os << " " << std::setprecision(2) << q.q(st.state, b);
+      for (int b = 0; b < q.actions(); ++b) {
+        if (q.allowed(b)) {
+          os << " " << std::setprecision(2) << q.q(st.state, b);
+        } else {
+          os << " -";
+        }
+      }
     }
     os << "\n" << cfg_.mode << "  T " << std::setprecision(3) << st.temperature << "  ep " << st.episode << "  "
        << std::setprecision(0) << 100.0 * agent_->windowSuccess() << " %";
