@@ -216,6 +216,20 @@ bool obstacleInPath(const Scenario& s, const SimConfig& config) {
   return detail::shapeDistance(corridor, xc, *os.get(s.obstacle), xo) <= 0.0;
 }
 
+ScenarioKind scenarioKind(const Scenario& s, const SimConfig& config) {
+  if (!obstacleBetween(s, config)) return ScenarioKind::Clear;
+  return visibleShare(s, config) > 0.0 ? ScenarioKind::BetweenVisible : ScenarioKind::BetweenHidden;
+}
+
+const char* scenarioKindName(ScenarioKind k) {
+  switch (k) {
+    case ScenarioKind::Clear: return "clear";
+    case ScenarioKind::BetweenVisible: return "between_visible";
+    case ScenarioKind::BetweenHidden: return "between_hidden";
+  }
+  return "?";
+}
+
 double visibleShare(const Scenario& s, const SimConfig& config) {
   if (s.obstacle.shape == Obstacle::Shape::None) return 1.0;
   const detail::ObstacleShape os = detail::obstacleShape(s.obstacle);

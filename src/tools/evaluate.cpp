@@ -77,11 +77,9 @@ int main(int argc, char** argv) {
     const uint64_t seed = static_cast<uint64_t>(args.integer("seed", 1));
     long long success = 0, collision = 0, timeout = 0, wall = 0, obstacle = 0;
     double steps = 0, ratio = 0;
-    // Per kind of scenario: the obstacle not on the line from robot to target ("clear"), on it with
-    // part of the target in line of sight from the start ("between_visible"), or hiding it all
-    // ("between_hidden"; sim::obstacleBetween, sim::visibleShare).
-    const char* kKinds[3] = {"clear", "between_visible", "between_hidden"};
-    long long kind_n[3] = {0, 0, 0}, kind_success[3] = {0, 0, 0}, kind_collision[3] = {0, 0, 0};
+    // per kind of scenario (sim::scenarioKind)
+    long long kind_n[sim::kNumScenarioKinds] = {}, kind_success[sim::kNumScenarioKinds] = {},
+              kind_collision[sim::kNumScenarioKinds] = {};
     for (size_t i = 0; i < scenarios.size(); ++i) {
       std::mt19937_64 rng(streamSeed(seed, i, kStreamEvaluation));
       Tracer tracer(*controller, world);
@@ -90,7 +88,8 @@ int main(int argc, char** argv) {
       const learning::EpisodeResult r = learning::runEpisode(world, perception, scenarios[i], c, rng, decision);
       success += r.outcome == sim::Outcome::Success;
       collision += r.outcome == sim::Outcome::Collision;
-      const int k = !sim::obstacleBetween(scenarios[i], setup.sim) ? 0 : sim::visibleShare(scenarios[i], setup.sim) > 0.0 ? 1 : 2;
+      const sim::ScenarioKind kind = sim::scenarioKind(scenarios[i], setup.sim);
+      const int k = static_cast<int>(kind);
       ++kind_n[k];
       kind_success[k] += r.outcome == sim::Outcome::Success;
       kind_collision[k] += r.outcome == sim::Outcome::Collision;
@@ -100,7 +99,7 @@ int main(int argc, char** argv) {
       steps += r.steps;
       ratio += r.path_length / r.shortest;
       if (args.has("verbose")) {
-        std::cout << nlohmann::json{{"scenario", i}, {"kind", kKinds[k]}, {"outcome", sim::outcomeName(r.outcome)}, {"steps", r.steps},
+        std::cout << nlohmann::json{{"scenario", i}, {"kind", sim::scenarioKindName(kind)}, {"outcome", sim::outcomeName(r.outcome)}, {"steps", r.steps},
                                     {"decisions", r.decisions}, {"path_ratio", r.path_length / r.shortest}}.dump() << "\n";
       }
     }
@@ -109,9 +108,9 @@ int main(int argc, char** argv) {
                      {"success_rate", success / n}, {"collision_rate", collision / n}, {"timeout_rate", timeout / n},
                      {"wall_collision_rate", wall / n}, {"obstacle_collision_rate", obstacle / n},
                      {"mean_steps", steps / n}, {"mean_path_ratio", ratio / n}};
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < sim::kNumScenarioKinds; ++k) {
       const double m = static_cast<double>(std::max(1LL, kind_n[k]));
-      j["by_kind"][kKinds[k]] = {{"scenarios", kind_n[k]}, {"success_rate", kind_success[k] / m}, {"collision_rate", kind_collision[k] / m}};
+      j["by_kind"][sim::scenarioKindName(static_cast<sim::ScenarioKind>(k))] = {{"scenarios", kind_n[k]}, {"success_rate", kind_success[k] / m}, {"collision_rate", kind_collision[k] / m}};
     }
     if (have_policy) j["policy"] = policy_dir;
     std::cout << j.dump() << "\n";

@@ -7,7 +7,8 @@ using namespace yamabico_rl;
 static const char* kUsage =
     "usage: yamabico scenarios --count N --seed S --out FILE [--config SIM_YAML] [--verbose]\n"
     "  random scenarios from the generator of the sim config (scenarios/* keys), in the scenario file format;\n"
-    "  --verbose: one JSON line per scenario (obstacle between, in the path, visible share of the target)\n";
+    "  --verbose: one JSON line per scenario (its kind as evaluate's by_kind, obstacle between, in the path,\n"
+    "  visible share of the target)\n";
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
@@ -28,10 +29,11 @@ int main(int argc, char** argv) {
       between += b;
       in_path += p;
       hidden += share == 0.0;
-      if (args.has("verbose"))
-        std::cout << nlohmann::json{{"scenario", i}, {"obstacle_between", b}, {"obstacle_in_path", p},
-                                    {"visible_share", share}}.dump()
+      if (args.has("verbose")) {
+        std::cout << nlohmann::json{{"scenario", i}, {"kind", sim::scenarioKindName(sim::scenarioKind(v.back(), config))},
+                                    {"obstacle_between", b}, {"obstacle_in_path", p}, {"visible_share", share}}.dump()
                   << "\n";
+      }
     }
     sim::saveScenarios(args.str("out"), v);
     nlohmann::json j{{"scenarios", count}, {"seed", seed}, {"obstacle_between", between},

@@ -131,6 +131,13 @@ TEST(Scenario, VisibleShareAndPathOnHandMadeGeometry) {
   EXPECT_DOUBLE_EQ(visibleShare(s, c), 0.0);
   EXPECT_TRUE(obstacleInPath(s, c));
   EXPECT_TRUE(obstacleBetween(s, c));
+  EXPECT_EQ(scenarioKind(s, c), ScenarioKind::BetweenHidden);
+  EXPECT_STREQ(scenarioKindName(scenarioKind(s, c)), "between_hidden");
+  s.obstacle.width = s.obstacle.height = 0.12;  // halfway, 0.12 wide: on the line, part of the target still seen
+  EXPECT_TRUE(obstacleBetween(s, c));
+  EXPECT_GT(visibleShare(s, c), 0.0);
+  EXPECT_EQ(scenarioKind(s, c), ScenarioKind::BetweenVisible);
+  EXPECT_STREQ(scenarioKindName(ScenarioKind::BetweenVisible), "between_visible");
   s.obstacle.width = s.obstacle.height = 0.2;
   s.obstacle.y = 1.5 + 0.15;  // off the centre line, in the robot's path (0.15 < 0.2 + 0.1), hiding part of the target
   EXPECT_FALSE(obstacleBetween(s, c));
@@ -141,6 +148,8 @@ TEST(Scenario, VisibleShareAndPathOnHandMadeGeometry) {
   s.obstacle.y = 1.5 + 0.5;  // beside the path
   EXPECT_FALSE(obstacleInPath(s, c));
   EXPECT_DOUBLE_EQ(visibleShare(s, c), 1.0);
+  EXPECT_EQ(scenarioKind(s, c), ScenarioKind::Clear);
+  EXPECT_STREQ(scenarioKindName(ScenarioKind::Clear), "clear");
 }
 
 TEST(Scenario, VisibleModeKeepsTheTargetInSightAndTheObstacleInThePath) {

@@ -64,6 +64,17 @@ bool obstacleInPath(const Scenario& s, const SimConfig& config);
  */
 double visibleShare(const Scenario& s, const SimConfig& config);
 
+/** @brief How hard a scenario is, as `evaluate` and `scenarios --verbose` report it. */
+enum class ScenarioKind {
+  Clear = 0,           //!< the obstacle not between robot and target (obstacleBetween false)
+  BetweenVisible = 1,  //!< between, part of the target in line of sight from the start (visibleShare > 0)
+  BetweenHidden = 2,   //!< between, the whole target hidden from the start
+};
+constexpr int kNumScenarioKinds = 3;
+ScenarioKind scenarioKind(const Scenario& s, const SimConfig& config);
+/** @brief "clear", "between_visible", "between_hidden". */
+const char* scenarioKindName(ScenarioKind k);
+
 /**
  * @brief Seeded random scenarios: robot anywhere with any heading, target at a distance in
  * [min_target_distance, max_target_distance], obstacle a box or a cylinder of random size; a share
