@@ -3,7 +3,9 @@
 # quantizer.yaml and som.yaml beside this file. docs/LEARNING.md reports what each option does,
 # measured; the paper's own setting of each is given in the comments.
 seed: 1                       # seeds exploration, the map, scenarios and action sampling
-workers: 1                    # parallel episode workers (1: every decision updates the table at once)
+workers: 1                    # threads that run a batch's episodes; the Q table does not depend on it
+batch: 0                      # episodes per batch on a frozen table; 0: as many as workers; 1: every
+                              # decision updates the table at once (the policy node's learn mode)
 exploration_steps: 60000      # random-exploration control periods whose far-zone readings train the map
 max_episodes: 24000           # limit; an episode count (not wall time) keeps a run deterministic
 max_seconds: 600.0            # [s] wall-time limit (a safety net: on a loaded machine it would cut the run short)

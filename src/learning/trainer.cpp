@@ -1,6 +1,7 @@
 #include "yamabico_rl/learning/trainer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -65,11 +66,15 @@ class Curriculum {
   int successes_ = 0;
 };
 
-/** A worker's own simulator and perception (the table is shared, read-only while episodes run). */
+/** A thread's own simulator and perception (the table is shared, read-only while a batch runs). */
 struct Worker {
   Worker(const sim::SimConfig& sim, const Perception& p) : world(sim), perception(p) {}
   sim::World world;
   Perception perception;
+};
+
+/** What one episode of a batch leaves for the update (whichever thread ran it). */
+struct EpisodeSlot {
   std::vector<Transition> transitions;
   EpisodeResult result;
   double temperature_sum = 0.0;  //!< sum over the episode's decisions of the state temperature
@@ -111,8 +116,11 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
     throw std::invalid_argument("the Q table does not fit the state space (" + std::to_string(prototype.space().size()) + " x 9)");
   }
   q.setAllowed(t.learn.actionMask());
+  const int batch = t.batchSize();
+  const int threads = std::min(t.workers, batch);
   std::vector<std::unique_ptr<Worker>> workers;
-  for (int i = 0; i < t.workers; ++i) workers.push_back(std::make_unique<Worker>(setup.sim, prototype));
+  for (int i = 0; i < threads; ++i) workers.push_back(std::make_unique<Worker>(setup.sim, prototype));
+  std::vector<EpisodeSlot> slots(static_cast<size_t>(batch));
 
   Curriculum curriculum(t, setup.sim);
   std::deque<bool> window;
@@ -122,51 +130,56 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
   long long episode = 0;
   long long steps = 0;
   double last_temperature = 0.0;
-  // The table's updates and the counts the schedules read (frozen during a batch of W > 1 episodes).
+  // The table's updates and the counts the schedules read (frozen during a batch of more than one episode).
   QLearner learner(q, t.learn);
-  auto runOne = [&](Worker& w, long long ep, const sim::Scenario& sc, double temperature, bool online) {
+  auto runOne = [&](Worker& w, EpisodeSlot& slot, long long ep, const sim::Scenario& sc, double temperature, bool online) {
     std::mt19937_64 rng(streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), kStreamActions));
     QController controller(q, t.learn.boltzmann, temperature);
     controller.setVisits(&learner.visits());
-    w.transitions.clear();
-    w.temperature_sum = 0.0;
-    w.result = runEpisode(w.world, w.perception, sc, controller, rng, t.learn, [&](const Transition& tr) {
-      w.temperature_sum += controller.stateTemperature(tr.state);
+    slot.transitions.clear();
+    slot.temperature_sum = 0.0;
+    slot.result = runEpisode(w.world, w.perception, sc, controller, rng, t.learn, [&](const Transition& tr) {
+      slot.temperature_sum += controller.stateTemperature(tr.state);
       if (online) learner.update(tr);
-      w.transitions.push_back(tr);
+      slot.transitions.push_back(tr);
     });
-    if (online) learner.endEpisode(w.transitions);
+    if (online) learner.endEpisode(slot.transitions);
   };
 
   bool done = false;
   while (!done) {
-    const int batch = t.workers;
+    // The last batch is cut short so that exactly max_episodes run.
+    const int n = static_cast<int>(std::min<long long>(batch, std::max(1LL, t.max_episodes - episode)));
     const bool full = curriculum.full();
     const double temperature = scheduledTemperature(t.learn.boltzmann, episode);
     std::vector<sim::Scenario> scenarios;
     std::vector<double> distances;
-    for (int i = 0; i < batch; ++i) {
+    for (int i = 0; i < n; ++i) {
       sim::ScenarioGenerator gen(setup.sim, streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(episode + i), kStreamScenario));
       scenarios.push_back(curriculum.scenario(gen));
       const sim::Scenario& s = scenarios.back();
       distances.push_back(std::hypot(s.target_x - s.robot.x, s.target_y - s.robot.y));
     }
     if (batch == 1) {
-      runOne(*workers[0], episode, scenarios[0], temperature, true);
+      runOne(*workers[0], slots[0], episode, scenarios[0], temperature, true);
     } else {
+      // The batch's episodes go to whichever thread is free (a shared counter), so a long episode does
+      // not hold the others up; each one's outcome depends only on the frozen table and its own seed.
+      std::atomic<int> next{0};
+      auto drain = [&](Worker& w) {
+        for (int i = next++; i < n; i = next++) runOne(w, slots[i], episode + i, scenarios[i], temperature, false);
+      };
       std::vector<std::future<void>> jobs;
-      for (int i = 1; i < batch; ++i) {
-        jobs.push_back(std::async(std::launch::async, [&, i] { runOne(*workers[i], episode + i, scenarios[i], temperature, false); }));
-      }
-      runOne(*workers[0], episode, scenarios[0], temperature, false);
+      for (size_t k = 1; k < workers.size(); ++k) jobs.push_back(std::async(std::launch::async, [&, k] { drain(*workers[k]); }));
+      drain(*workers[0]);
       for (auto& j : jobs) j.get();
-      for (auto& w : workers) {
-        for (const Transition& tr : w->transitions) learner.update(tr);
-        learner.endEpisode(w->transitions);
+      for (int i = 0; i < n; ++i) {
+        for (const Transition& tr : slots[i].transitions) learner.update(tr);
+        learner.endEpisode(slots[i].transitions);
       }
     }
-    for (int i = 0; i < batch; ++i) {
-      const EpisodeResult& r = workers[i]->result;
+    for (int i = 0; i < n; ++i) {
+      const EpisodeResult& r = slots[i].result;
       const bool success = r.outcome == sim::Outcome::Success;
       steps += r.steps;
       if (full) {
@@ -187,7 +200,7 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       p.outcome = static_cast<int>(r.outcome);
       p.steps = r.steps;
       p.decisions = r.decisions;
-      p.temperature = t.learn.boltzmann.perState() ? workers[i]->temperature_sum / std::max(1, r.decisions) : temperature;
+      p.temperature = t.learn.boltzmann.perState() ? slots[i].temperature_sum / std::max(1, r.decisions) : temperature;
       last_temperature = p.temperature;
       p.window_success = window.empty() ? 0.0 : double(window_successes) / double(window.size());
       p.wall_s = since(t0);

@@ -33,10 +33,11 @@ class Tracer : public learning::Controller {
 
 static const char* kUsage =
     "usage: yamabico evaluate --scenarios FILE [--policy DIR] [--controller learned|baseline]\n"
-    "                         [--temperature T] [--seed S] [--verbose] [--trace]\n"
+    "                         [--temperature T] [--seed S] [--config-dir DIR] [--verbose] [--trace]\n"
     "  learned (default): the policy's table, greedy (T = 0, the default) or Boltzmann sampling at T;\n"
     "  the simulator and perception are configured as the policy was trained.\n"
-    "  baseline: the hand-written controller (learning/baseline.h) under the package's configs.\n"
+    "  baseline: the hand-written controller (learning/baseline.h) under the package's configs, or those\n"
+    "  of --config-dir (sim.yaml, tracker.yaml, quantizer.yaml, som.yaml, train.yaml).\n"
     "  by_kind: the rates per kind of scenario: clear (the obstacle not between robot and target),\n"
     "  between_visible (between, part of the target in line of sight from the start), between_hidden.\n"
     "  --verbose: one JSON line per scenario; --trace: every decision on stderr.\n";

@@ -16,9 +16,11 @@
 using namespace yamabico_rl;
 
 static const char* kUsage =
-    "usage: yamabico train [--seed S] [--out DIR] [--config TRAIN_YAML] [--workers W] [--max-seconds S]\n"
-    "                      [--max-episodes N] [--config-dir DIR]\n"
+    "usage: yamabico train [--seed S] [--out DIR] [--config TRAIN_YAML] [--workers W] [--batch B]\n"
+    "                      [--max-seconds S] [--max-episodes N] [--config-dir DIR]\n"
     "  --out DIR         policy directory to write (default: policy)\n"
+    "  --workers W       threads running a batch's episodes (the table does not depend on W)\n"
+    "  --batch B         episodes per batch on a frozen table (0: W; 1: every decision updates at once)\n"
     "  --config FILE     trainer parameters (default: config/train.yaml)\n"
     "  --config-dir DIR  where sim.yaml, tracker.yaml, quantizer.yaml, som.yaml are read (default: the package's)\n";
 
@@ -27,11 +29,12 @@ static void onSignal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"seed", "out", "config", "workers", "max-seconds", "max-episodes", "config-dir"});
+    const cli::Args args(argc, argv, {"seed", "out", "config", "workers", "batch", "max-seconds", "max-episodes", "config-dir"});
     const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
     learning::TrainSetup setup = learning::loadTrainSetup(config_dir, args.str("config", config_dir + "/train.yaml"));
     if (args.has("seed")) setup.train.seed = static_cast<int>(args.integer("seed", 1));
     if (args.has("workers")) setup.train.workers = static_cast<int>(args.integer("workers", 1));
+    if (args.has("batch")) setup.train.batch = static_cast<int>(args.integer("batch", 0));
     if (args.has("max-seconds")) setup.train.max_seconds = args.number("max-seconds", 600);
     if (args.has("max-episodes")) setup.train.max_episodes = args.integer("max-episodes", 1);
     checkParams(setup.train);
@@ -62,7 +65,8 @@ int main(int argc, char** argv) {
                            {"som_quantization_error", s.som_quantization_error},
                            {"som_topographic_error", s.som_topographic_error},
                            {"seed", setup.train.seed},
-                           {"workers", setup.train.workers}};
+                           {"workers", setup.train.workers},
+                           {"batch", setup.train.batchSize()}};
     learning::savePolicy(out, r.q, r.map, vision::kNumVisionStates, learning::trainSetupToYaml(setup), summary.dump(2) + "\n");
     std::ostringstream csv;
     csv << "episode,full_task,start_distance,outcome,steps,decisions,temperature,window_success,wall_s\n";

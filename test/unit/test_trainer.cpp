@@ -75,6 +75,33 @@ TEST(Trainer, SameSeedGivesTheSameTableTwoWorkers) {
   EXPECT_GT(a.touched(), 0);
 }
 
+TEST(Trainer, ABatchGivesTheSameTableWhateverTheNumberOfThreads) {
+  // 13 episodes in batches of 4 (the last one of 1): one thread runs them in turn, three share them
+  // out as each becomes free; the table and the curve must not depend on which thread ran what.
+  TrainSetup s = tinySetup(13, 1);
+  s.train.batch = 4;
+  s.train.learn.lambda = 0.9;
+  s.train.learn.boltzmann.schedule = "visits";
+  std::vector<CurvePoint> one_curve, three_curve;
+  const QTable one = runLearn(s, nullptr, &one_curve);
+  s.train.workers = 3;
+  TrainSummary three_sum;
+  const QTable three = runLearn(s, &three_sum, &three_curve);
+  EXPECT_TRUE(one == three);
+  EXPECT_GT(one.touched(), 0);
+  ASSERT_EQ(one_curve.size(), three_curve.size());
+  for (size_t i = 0; i < one_curve.size(); ++i) {
+    EXPECT_EQ(one_curve[i].outcome, three_curve[i].outcome) << "episode " << i;
+    EXPECT_EQ(one_curve[i].steps, three_curve[i].steps) << "episode " << i;
+  }
+  EXPECT_EQ(three_sum.episodes, 13);  // the last batch is cut short
+  EXPECT_EQ(one_curve.size(), 13u);
+  // A batch on a frozen table is not the online rule: a batch of 1 gives another table.
+  s.train.batch = 1;
+  s.train.workers = 1;
+  EXPECT_FALSE(runLearn(s) == one);
+}
+
 TEST(Trainer, OptionsLeaveTheOnlinePathDeterministic) {
   TrainSetup s = tinySetup(10, 1);
   s.train.learn.alpha = 0.5;

@@ -11,13 +11,14 @@
  * (the random scenario generator: any start, any heading). Only full-task episodes count for the stop
  * rule and for the reported success rate.
  *
- * Workers: with workers = 1 every decision updates the table at once (exactly what the policy node
- * does in learn mode), through a QLearner (episode.h), which also keeps the per-state decision counts
- * of the "visits" temperature schedule and, when replay_episodes > 0, replays past episodes after each
- * one. With W > 1, W episodes run in parallel on a frozen table and frozen counts; their transitions
- * are applied afterwards in episode order (each episode's replay after its own updates); deterministic
- * for a given seed and W. Every episode's scenario and action sampling come from random streams
- * seeded by (seed, episode index), so results do not depend on thread timing. The wall-time limit is
+ * Batches and workers: with a batch of 1 episode every decision updates the table at once (exactly
+ * what the policy node does in learn mode), through a QLearner (episode.h), which also keeps the
+ * per-state decision counts of the "visits" temperature schedule and, when replay_episodes > 0,
+ * replays past episodes after each one. With a batch of B > 1, B episodes run on a frozen table and
+ * frozen counts, shared out among `workers` threads as each becomes free; their transitions are
+ * applied afterwards in episode order (each episode's replay after its own updates). Every episode's
+ * scenario and action sampling come from random streams seeded by (seed, episode index), so the table
+ * depends on the seed and B only, not on the number of threads or their timing. The wall-time limit is
  * the one thing that can: for a reproducible run stop it by max_episodes (or the target).
  *
  * The curve's temperature is the schedule's temperature of the episode ("episodes") or the mean over
@@ -39,7 +40,8 @@ namespace learning {
 
 struct TrainConfig {
   int seed = 1;                       //!< seeds everything of a run
-  int workers = 1;                    //!< parallel episode workers (see the file comment)
+  int workers = 1;                    //!< threads that run a batch's episodes (see the file comment)
+  int batch = 0;                      //!< episodes per batch on a frozen table; 0: as many as workers
   long long exploration_steps = 60000;//!< random-exploration control periods for the Kohonen map
   long long max_episodes = 200000;    //!< stop here at the latest
   double max_seconds = 600.0;         //!< [s] stop here at the latest (wall time)
@@ -54,10 +56,14 @@ struct TrainConfig {
   double progress_interval = 1.0;     //!< [s] between progress lines on stderr
   LearnConfig learn;
 
+  /** Episodes per batch: `batch`, or `workers` when it is 0. */
+  int batchSize() const { return batch > 0 ? batch : workers; }
+
   template <class V>
   void visit(V& v) {
     v("seed", seed, 0, 2147483647, "random seed of the run");
-    v("workers", workers, 1, 64, "parallel episode workers");
+    v("workers", workers, 1, 64, "threads running a batch's episodes");
+    v("batch", batch, 0, 4096, "episodes per batch on a frozen table (0: workers)");
     v("exploration_steps", exploration_steps, 100, 1e9, "exploration control periods for the SOM");
     v("max_episodes", max_episodes, 1, 1e12, "episode limit");
     v("max_seconds", max_seconds, 0.1, 1e7, "[s] wall-time limit");
