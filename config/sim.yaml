@@ -39,6 +39,8 @@ sonar:
   fov_deg: 30.0               # [deg] cone angle (paper: roughly 30 deg)
   rays: 7                     # rays sampling each cone
   max_incidence_deg: 20.0     # [deg] beyond this incidence the echo is reflected away (paper: 20 deg)
+  corner_echo_range: 0.0      # [m] > 0: corners (the box's, the field's) in a cone echo from any direction up to
+                              # this range, as real edges do (Kuc and Siegel 1987); 0: planes only (docs/LEARNING.md)
   noise_stddev: 0.0           # [m] Gaussian noise on echoes; 0 = off
   dropout_prob: 0.0           # [-] probability that a reading is lost (reads max_range)
 

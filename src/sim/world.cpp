@@ -15,6 +15,7 @@ namespace sim {
 namespace {
 
 constexpr double kGravity = 9.81;  // [m/s^2] for the sideways friction bound
+constexpr double kCornerTolerance = 0.01;  // [m] a ray that meets a surface this close before a corner still reaches it
 
 /** Nearest hit of a ray, ignoring the robot's own body. */
 class NearestHit : public b2RayCastCallback {
@@ -129,6 +130,22 @@ void World::reset(const Scenario& scenario) {
   rfd.restitution = 0.0f;
   robot_->CreateFixture(&rfd);
 
+  corners_.clear();
+  if (config_.sonar.corner_echo_range > 0.0) {
+    const double f = config_.field.size;
+    corners_ = {{0.0, 0.0}, {f, 0.0}, {0.0, f}, {f, f}};
+    const Obstacle& o = scenario.obstacle;
+    if (o.shape == Obstacle::Shape::Box) {
+      const double c = std::cos(o.theta), sn = std::sin(o.theta);
+      for (int sx : {-1, 1}) {
+        for (int sy : {-1, 1}) {
+          const double lx = sx * o.width / 2, ly = sy * o.height / 2;
+          corners_.emplace_back(o.x + c * lx - sn * ly, o.y + sn * lx + c * ly);
+        }
+      }
+    }
+  }
+
   wheel_left_ = wheel_right_ = 0.0;
   steps_ = 0;
   physics_steps_ = 0;
@@ -236,6 +253,18 @@ void World::castSonar(int index, const Pose2D& robot, SonarReading& r) const {
     const double cos_incidence = -(dx * hit.normal.x + dy * hit.normal.y);
     if (cos_incidence < cos_max_incidence_) continue;
     best = std::min(best, static_cast<double>(hit.fraction) * sc.max_range);
+  }
+  // Corners echo from any direction within the cone, up to corner_echo_range, when nothing is in front.
+  const double half_fov = deg2rad(sc.fov_deg) / 2;
+  for (const auto& c : corners_) {
+    const double cx = c.first - r.pose.x, cy = c.second - r.pose.y;
+    const double d = std::hypot(cx, cy);
+    if (d >= best || d > sc.corner_echo_range || d < 1e-6) continue;
+    if (std::fabs(wrapAngle(std::atan2(cy, cx) - heading)) > half_fov) continue;
+    NearestHit hit(robot_);
+    world_->RayCast(&hit, origin, b2Vec2(static_cast<float>(c.first), static_cast<float>(c.second)));
+    if (hit.hit && hit.fraction * d < d - kCornerTolerance) continue;  // something else in front of it
+    best = d;
   }
   r.range = std::max(sc.min_range, best);
 }

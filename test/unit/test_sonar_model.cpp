@@ -1,4 +1,4 @@
-// Sonar ring model: range to a wall, specular reflection, cone, noise.
+// Sonar ring model: range to a wall, specular reflection, cone, corner echoes, noise.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,6 +79,70 @@ TEST(Sonar, SeesTheCylindricalTargetAtAnyIncidence) {
   w.sonarExact(r);
   // Target surface at 2.0 - 0.2 = 1.8; transducer at 1.2: 0.6 m.
   EXPECT_NEAR(r[3].range, 0.6, 0.01);
+}
+
+TEST(Sonar, ABoxCornerOnIsSilentUnlessCornersEcho) {
+  // A 0.3 m box turned 45 deg, a corner towards the robot: every ray of the front cone meets a face
+  // 30-60 deg off its normal, so the faces reflect it away; only the corner can echo.
+  Scenario s = facing(1.0, 1.5, 0.0);
+  s.obstacle.shape = Obstacle::Shape::Box;
+  s.obstacle.x = 1.8;
+  s.obstacle.y = 1.5;
+  s.obstacle.width = s.obstacle.height = 0.3;
+  s.obstacle.theta = deg2rad(45.0);
+  const double corner = 1.8 - 0.15 * std::sqrt(2.0) - 1.2;  // the near corner from sonar 3's transducer
+  SimConfig c;
+  std::vector<SonarReading> r;
+  {
+    World w(c);
+    w.reset(s);
+    w.sonarExact(r);
+    EXPECT_DOUBLE_EQ(r[3].range, c.sonar.max_range);  // the default: planes only
+  }
+  c.sonar.corner_echo_range = 1.0;
+  {
+    World w(c);
+    w.reset(s);
+    w.sonarExact(r);
+    EXPECT_NEAR(r[3].range, corner, 1e-3);
+    // the corner is 60 deg off the axes of sonars 1 and 5 (30 deg half-cones): they do not hear it
+    EXPECT_GT(r[1].range, corner + 0.1);
+    EXPECT_GT(r[5].range, corner + 0.1);
+  }
+  c.sonar.corner_echo_range = corner - 0.05;  // a corner beyond the range stays silent
+  {
+    World w(c);
+    w.reset(s);
+    w.sonarExact(r);
+    EXPECT_DOUBLE_EQ(r[3].range, c.sonar.max_range);
+  }
+}
+
+TEST(Sonar, ACornerEchoesOnlyInLineOfSight) {
+  // Sonar 3 looks into the field's corner (0, 0) at 45 deg to both walls: the walls are silent, the
+  // corner echoes. A long thin box across the line of sight, its face 40 deg off the rays (silent too)
+  // and its own corners outside the cone, hides the corner: nothing echoes.
+  SimConfig c;
+  c.sonar.corner_echo_range = 2.5;
+  const Scenario free = facing(1.2, 1.2, deg2rad(225.0));
+  const double tx = 1.2 - c.sonar.ring_radius / std::sqrt(2.0);  // sonar 3's transducer at (tx, tx)
+  std::vector<SonarReading> r;
+  {
+    World w(c);
+    w.reset(free);
+    w.sonarExact(r);
+    EXPECT_NEAR(r[3].range, tx * std::sqrt(2.0), 1e-3);
+  }
+  Scenario hidden = free;
+  hidden.obstacle.shape = Obstacle::Shape::Box;
+  hidden.obstacle.x = hidden.obstacle.y = 0.7;
+  hidden.obstacle.width = 0.8;
+  hidden.obstacle.height = 0.1;
+  hidden.obstacle.theta = deg2rad(175.0);
+  World w(c);
+  w.reset(hidden);
+  w.sonarExact(r);
+  EXPECT_DOUBLE_EQ(r[3].range, c.sonar.max_range);
 }
 
 TEST(Sonar, NoiseIsSeededAndBounded) {

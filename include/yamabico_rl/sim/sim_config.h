@@ -67,6 +67,7 @@ struct SonarConfig {
   double fov_deg = 30.0;         //!< [deg] full cone angle (paper: about 30 deg)
   int rays = 7;                  //!< rays sampling each cone
   double max_incidence_deg = 20; //!< [deg] beyond this incidence a ray is reflected away (paper: 20 deg)
+  double corner_echo_range = 0;  //!< [m] > 0: corners (box edges, field corners) in the cone echo up to this range
   double noise_stddev = 0.0;     //!< [m] Gaussian noise on each reading (seeded); 0 = off
   double dropout_prob = 0.0;     //!< [-] probability that a reading is lost (reads max_range)
 
@@ -82,6 +83,7 @@ struct SonarConfig {
     v("sonar/fov_deg", fov_deg, 0.0, 180.0, "[deg] cone angle");
     v("sonar/rays", rays, 1, 64, "rays per cone");
     v("sonar/max_incidence_deg", max_incidence_deg, 0.0, 90.0, "[deg] specular reflection limit");
+    v("sonar/corner_echo_range", corner_echo_range, 0.0, 50.0, "[m] corner echoes up to this range (0: off)");
     v("sonar/noise_stddev", noise_stddev, 0.0, 10.0, "[m] Gaussian noise");
     v("sonar/dropout_prob", dropout_prob, 0.0, 1.0, "[-] dropout probability");
   }

@@ -10,9 +10,16 @@
  * impulses that bring the body there, bounded by the wheels' traction force (longitudinal) and by
  * friction (sideways), so the robot neither slides sideways nor pushes through anything: contacts are
  * resolved by Box2D against static walls, target and obstacle.
+ *
+ * Sonar model: each cone is sampled by `rays` rays; a ray echoes from the first surface it meets only
+ * when it meets it within max_incidence_deg of the surface normal (specular reflection beyond), and a
+ * reading is the nearest echo of its rays. With corner_echo_range > 0 a corner in the cone (the four of
+ * a box obstacle and the field's four, in line of sight) echoes too, from any direction, up to that
+ * range: the diffuse echo of edges and corners that planes lack (Kuc and Siegel 1987). Off by default.
  */
 #include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -120,6 +127,7 @@ class World {
   std::vector<double> ray_offsets_;   //!< [rad] ray directions within a cone
   std::vector<double> sonar_angles_;  //!< [rad] sonar headings in the robot frame
   double cos_max_incidence_ = 1.0;
+  std::vector<std::pair<double, double>> corners_;  //!< [m] the box obstacle's and the field's corners
   std::mt19937_64 noise_rng_;
 };
 
