@@ -14,6 +14,7 @@ int8 action                   # 0..8; -1 for a terminal state
 string action_name            # "Fw/Fw" style (left/right), "" for a terminal state
 uint16 periods                # control periods the current decision has lasted (action repetition)
 float64[9] q                  # Q(state, a) for a = 0..8
+bool[9] allowed               # false: action a is masked out (learning/reverse_actions: false) and never chosen
 float64 temperature           # effective Boltzmann temperature of the decision (0: greedy)
 uint32 episode                # episode in progress (terminal: the one that ended)
 string outcome                # terminal: "success", "collision", "timeout", "reset"; else ""

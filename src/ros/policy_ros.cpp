@@ -882,7 +882,10 @@ void PolicyRos::publishStatus(const AgentStep& st) {
     m.action = static_cast<int8_t>(st.action);
     m.action_name = st.action >= 0 ? learning::actionName(st.action) : "";
     m.periods = static_cast<uint16_t>(std::min(st.periods, 65535));
-    for (int a = 0; a < learning::kNumActions; ++a) m.q[a] = q.q(st.state, a);
+    for (int a = 0; a < learning::kNumActions; ++a) {
+      m.q[a] = q.q(st.state, a);
+      m.allowed[a] = q.allowed(a);
+    }
     m.temperature = st.temperature;
     m.episode = st.episode;
     m.outcome = st.role == AgentStep::Role::kTerminal ? sim::outcomeName(st.outcome) : "";

@@ -1,6 +1,7 @@
 // rostest of the q_policy node (policy_node.test):
 //  - execute mode against a fake state stream: a hand-made policy's greedy action comes out for
-//    each state, with the state's stamp; status and marker published;
+//    each state, with the state's stamp; status and marker published; a policy saved without the
+//    reversing actions never sends one, and its status marks them;
 //  - bad policies, bad parameters and a quantizer with another map are refused with a message;
 //  - learn mode from launch/q_policy.launch: the update after a success, the table saved when done.
 #include <gtest/gtest.h>
@@ -24,6 +25,7 @@
 #include "yamabico_rl/WheelCommand.h"
 #include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/state_space.h"
+#include "yamabico_rl/learning/train_setup.h"
 #include "yamabico_rl/sonar/som_file.h"
 
 extern char** environ;
@@ -192,6 +194,7 @@ TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
     EXPECT_EQ(st.action_name, learning::actionName(a));
     EXPECT_EQ(st.mode, "execute");
     for (int b = 0; b < 9; ++b) EXPECT_EQ(st.q[b], h.q.q(st.state, b));
+    for (int b = 0; b < 9; ++b) EXPECT_TRUE(st.allowed[b]);  // no config.yaml: the paper's 9 actions
     EXPECT_EQ(st.temperature, 0.0);
   }
   ASSERT_TRUE(waitFor([&] { return !markers.empty(); }, 5));
@@ -210,6 +213,41 @@ TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
   ps.publish(sonarState(t + 2.0, 10, 140));
   ASSERT_TRUE(waitFor([&] { return !node.running(); }, 10)) << "the node kept running";
   EXPECT_NE(node.exitStatus(), 0);
+  std::system(("rm -rf '" + dir + "'").c_str());
+}
+
+TEST(PolicyNode, APolicyWithoutReversingActionsNeverSendsOne) {
+  // The hand-made table, saved with a config.yaml of reverse_actions: false: in right_large + near code
+  // 54 its best value is Bw/Bw's, which the node must not send; the status marks the three as masked.
+  const std::string dir = tempDir("masked");
+  learning::TrainSetup setup;
+  setup.train.learn.reverse_actions = false;
+  const HandMade h;
+  learning::savePolicy(dir, h.q, sonar::loadSomMap(mapFile()), 11, learning::trainSetupToYaml(setup), "");
+  Spawned node({"rosrun", "yamabico_rl", "q_policy", "__name:=q_policy", "__ns:=masked", "_policy:=" + dir,
+                "_mode:=execute", "_seed:=1"});
+  ros::NodeHandle nh("masked");
+  std::vector<WheelCommand> cmds;
+  std::vector<PolicyStatus> status;
+  ros::Subscriber c = nh.subscribe<WheelCommand>("wheel_cmd", 100, [&](const WheelCommand::ConstPtr& m) { cmds.push_back(*m); });
+  ros::Subscriber s = nh.subscribe<PolicyStatus>("q_policy/status", 100, [&](const PolicyStatus::ConstPtr& m) { status.push_back(*m); });
+  ros::Publisher po = nh.advertise<TargetObservation>("target/observation", 10);
+  ros::Publisher ps = nh.advertise<SonarState>("sonar/state", 10);
+  ASSERT_TRUE(waitFor([&] {
+    return po.getNumSubscribers() > 0 && ps.getNumSubscribers() > 0 && c.getNumPublishers() > 0 && s.getNumPublishers() > 0;
+  }, 30)) << "the node did not come up";
+  po.publish(obs(10.0, 8, true, 0.9));
+  ps.publish(sonarState(10.0, 150));
+  ASSERT_TRUE(waitFor([&] { return !cmds.empty() && !status.empty(); }, 10)) << "no command";
+  const int a = learning::actionIndex({cmds.back().left, cmds.back().right});
+  const PolicyStatus& st = status.back();
+  EXPECT_EQ(st.state, h.space.index(8, 150));
+  EXPECT_EQ(st.action, a);
+  for (int b : {0, 1, 3}) {  // Bw/Bw, Bw/St, St/Bw
+    EXPECT_FALSE(st.allowed[b]) << learning::actionName(b);
+    EXPECT_NE(a, b) << "sent the masked " << learning::actionName(b);
+  }
+  for (int b : {2, 4, 5, 6, 7, 8}) EXPECT_TRUE(st.allowed[b]) << learning::actionName(b);
   std::system(("rm -rf '" + dir + "'").c_str());
 }
 
