@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
     if (args.has("max-seconds")) setup.train.max_seconds = args.number("max-seconds", 600);
     if (args.has("max-episodes")) setup.train.max_episodes = args.integer("max-episodes", 1);
     checkParams(setup.train);
+    if (setup.train.workers > setup.train.batchSize()) {
+      std::cerr << "train: a batch of " << setup.train.batchSize() << " episode(s) keeps only "
+                << setup.train.batchSize() << " of the " << setup.train.workers
+                << " workers busy; --batch 4 or more uses them all (docs/LEARNING.md, \"Both cores\")" << std::endl;
+    }
     const std::string out = args.str("out", "policy");
     // The policy directory and its parents (config/policies/ on a fresh checkout), before training:
     // a bad --out fails at once, not after the run.
