@@ -138,6 +138,9 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
     controller.setVisits(&learner.visits());
     slot.transitions.clear();
     slot.temperature_sum = 0.0;
+    // In a batch any thread may run any episode: its sensor noise must come from the episode, not from
+    // what the thread's world ran before. (A batch of 1 keeps one world's stream, as the sim node does.)
+    if (!online) w.world.seedNoise(streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), kStreamBatchNoise));
     slot.result = runEpisode(w.world, w.perception, sc, controller, rng, t.learn, [&](const Transition& tr) {
       slot.temperature_sum += controller.stateTemperature(tr.state);
       if (online) learner.update(tr);

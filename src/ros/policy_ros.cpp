@@ -529,9 +529,10 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   }
   if (learn) {
     if (cfg_.save_dir.empty()) throw ParamError(pname("save_dir") + " is empty: learn mode saves its table there");
-    if (train_.workers != 1) {
-      throw ParamError(pname("workers") + " = " + std::to_string(train_.workers) +
-                       ": the graph runs one episode at a time, so it must be 1 (as in the trainer's online mode)");
+    if (train_.batchSize() != 1) {
+      throw ParamError(pname("batch") + " = " + std::to_string(train_.batch) + " with " + pname("workers") + " = " +
+                       std::to_string(train_.workers) +
+                       ": the graph updates after every episode, so the batch must be 1 (as in the trainer's online mode)");
     }
     if (train_.lem) {
       throw ParamError(pname("lem/enabled") + " is true: the simulator node draws full-task scenarios only; set it "

@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
     if (setup.train.workers > setup.train.batchSize()) {
       std::cerr << "train: a batch of " << setup.train.batchSize() << " episode(s) keeps only "
                 << setup.train.batchSize() << " of the " << setup.train.workers
-                << " workers busy; --batch 4 or more uses them all (docs/LEARNING.md, \"Both cores\")" << std::endl;
+                << " workers busy; --batch " << setup.train.workers << " or more uses them all (docs/LEARNING.md, \"Both cores\")"
+                << std::endl;
     }
     const std::string out = args.str("out", "policy");
     // The policy directory and its parents (config/policies/ on a fresh checkout), before training:

@@ -273,7 +273,7 @@ TEST(PolicyNode, BadPoliciesAndParametersAreRefused) {
   sonar::saveSomMap(good + "/other.map", other);
   EXPECT_NE(runCommand("rosrun yamabico_rl q_policy __name:=bad3 _policy:=" + good + " _map_file:=" + good + "/other.map", out), 0);
   EXPECT_NE(out.find("is not the map the policy"), std::string::npos) << out;
-  // Execute mode needs a policy; learn mode needs a save_dir, workers 1 and no easy missions.
+  // Execute mode needs a policy; learn mode needs a save_dir, a batch of 1 and no easy missions.
   EXPECT_NE(runCommand("rosrun yamabico_rl q_policy __name:=bad4", out), 0);
   EXPECT_NE(out.find("/bad4/policy' is empty"), std::string::npos) << out;
   EXPECT_NE(runCommand("rosrun yamabico_rl q_policy __name:=bad5 _mode:=learn _map_file:=" + mapFile(), out), 0);
@@ -281,6 +281,9 @@ TEST(PolicyNode, BadPoliciesAndParametersAreRefused) {
   EXPECT_NE(runCommand("rosrun yamabico_rl q_policy __name:=bad6 _mode:=learn _save_dir:=" + good + " _policy:=" + good +
                            " _lem/enabled:=true", out), 0);
   EXPECT_NE(out.find("/bad6/lem/enabled' is true"), std::string::npos) << out;
+  EXPECT_NE(runCommand("rosrun yamabico_rl q_policy __name:=bad10 _mode:=learn _save_dir:=" + good + " _policy:=" + good +
+                           " _batch:=4", out), 0);
+  EXPECT_NE(out.find("/bad10/batch' = 4 with"), std::string::npos) << out;
   EXPECT_NE(runCommand("rosrun yamabico_rl q_policy __name:=bad7 _mode:=greedy _policy:=" + good, out), 0);
   EXPECT_NE(out.find("/bad7/mode' = 'greedy'"), std::string::npos) << out;
   EXPECT_NE(runCommand("rosrun yamabico_rl q_policy __name:=bad8 _policy:=" + good + " _learning/alfa:=0.1", out), 0);

@@ -105,9 +105,9 @@ TEST(Sonar, ABoxCornerOnIsSilentUnlessCornersEcho) {
     w.reset(s);
     w.sonarExact(r);
     EXPECT_NEAR(r[3].range, corner, 1e-3);
-    // the corner is 60 deg off the axes of sonars 1 and 5 (30 deg half-cones): they do not hear it
-    EXPECT_GT(r[1].range, corner + 0.1);
-    EXPECT_GT(r[5].range, corner + 0.1);
+    // the corner is about 45 deg off the axes of sonars 2 and 4 (15 deg half-cones): they do not hear it
+    EXPECT_GT(r[2].range, corner + 0.1);
+    EXPECT_GT(r[4].range, corner + 0.1);
   }
   c.sonar.corner_echo_range = corner - 0.05;  // a corner beyond the range stays silent
   {

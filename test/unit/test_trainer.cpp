@@ -80,6 +80,9 @@ TEST(Trainer, ABatchGivesTheSameTableWhateverTheNumberOfThreads) {
   // out as each becomes free; the table and the curve must not depend on which thread ran what.
   TrainSetup s = tinySetup(13, 1);
   s.train.batch = 4;
+  s.sim.sonar.noise_stddev = 0.02;  // with sensor noise, which must follow the episode, not the thread
+  s.sim.sonar.dropout_prob = 0.05;
+  s.sim.camera.noise_stddev = 8.0;
   s.train.learn.lambda = 0.9;
   s.train.learn.boltzmann.schedule = "visits";
   std::vector<CurvePoint> one_curve, three_curve;
@@ -93,6 +96,8 @@ TEST(Trainer, ABatchGivesTheSameTableWhateverTheNumberOfThreads) {
   for (size_t i = 0; i < one_curve.size(); ++i) {
     EXPECT_EQ(one_curve[i].outcome, three_curve[i].outcome) << "episode " << i;
     EXPECT_EQ(one_curve[i].steps, three_curve[i].steps) << "episode " << i;
+    EXPECT_EQ(one_curve[i].decisions, three_curve[i].decisions) << "episode " << i;
+    EXPECT_EQ(one_curve[i].temperature, three_curve[i].temperature) << "episode " << i;
   }
   EXPECT_EQ(three_sum.episodes, 13);  // the last batch is cut short
   EXPECT_EQ(one_curve.size(), 13u);

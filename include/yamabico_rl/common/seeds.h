@@ -6,7 +6,8 @@
  * numbers for the same episode whatever runs in between (and parallel workers need no shared rng).
  *
  * Streams in use: 0 the episode's scenario, 1 the learner's action sampling, 2 evaluation sampling,
- * 10 and 11 exploration scenarios and commands.
+ * 3 the sensor noise of an episode run in a batch (the trainer's batch > 1), 10 and 11 exploration
+ * scenarios and commands.
  */
 #include <cstdint>
 
@@ -23,6 +24,7 @@ inline uint64_t streamSeed(uint64_t seed, uint64_t episode, uint64_t stream) {
 constexpr uint64_t kStreamScenario = 0;
 constexpr uint64_t kStreamActions = 1;
 constexpr uint64_t kStreamEvaluation = 2;
+constexpr uint64_t kStreamBatchNoise = 3;
 constexpr uint64_t kStreamExplorationScenarios = 10;
 constexpr uint64_t kStreamExplorationCommands = 11;
 

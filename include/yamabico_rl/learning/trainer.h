@@ -17,7 +17,8 @@
  * replays past episodes after each one. With a batch of B > 1, B episodes run on a frozen table and
  * frozen counts, shared out among `workers` threads as each becomes free; their transitions are
  * applied afterwards in episode order (each episode's replay after its own updates). Every episode's
- * scenario and action sampling come from random streams seeded by (seed, episode index), so the table
+ * scenario and action sampling (and, in a batch, its sensor noise) come from random streams seeded by
+ * (seed, episode index), so the table
  * depends on the seed and B only, not on the number of threads or their timing. The wall-time limit is
  * the one thing that can: for a reproducible run stop it by max_episodes (or the target).
  *
