@@ -2,6 +2,8 @@
 #include "cli.h"
 
 #include <algorithm>
+#include <map>
+#include <string>
 
 #include "yamabico_rl/learning/baseline.h"
 #include "yamabico_rl/learning/policy.h"
@@ -31,6 +33,22 @@ class Tracer : public learning::Controller {
 };
 }  // namespace
 
+namespace {
+/** Outcomes of a group of scenarios. */
+struct Tally {
+  long long n = 0, success = 0, collision = 0;
+  void add(sim::Outcome o) {
+    ++n;
+    success += o == sim::Outcome::Success;
+    collision += o == sim::Outcome::Collision;
+  }
+  nlohmann::json json() const {
+    const double m = static_cast<double>(std::max(1LL, n));
+    return {{"scenarios", n}, {"success_rate", success / m}, {"collision_rate", collision / m}};
+  }
+};
+}  // namespace
+
 static const char* kUsage =
     "usage: yamabico evaluate --scenarios FILE [--policy DIR] [--controller learned|baseline]\n"
     "                         [--temperature T] [--seed S] [--config-dir DIR] [--verbose] [--trace]\n"
@@ -40,6 +58,7 @@ static const char* kUsage =
     "  of --config-dir (sim.yaml, tracker.yaml, quantizer.yaml, som.yaml, train.yaml).\n"
     "  by_kind: the rates per kind of scenario: clear (the obstacle not between robot and target),\n"
     "  between_visible (between, part of the target in line of sight from the start), between_hidden.\n"
+    "  between_by_shape: the same rates of the scenarios with the obstacle between, per obstacle shape.\n"
     "  --verbose: one JSON line per scenario; --trace: every decision on stderr.\n";
 
 int main(int argc, char** argv) {
@@ -78,9 +97,9 @@ int main(int argc, char** argv) {
     const uint64_t seed = static_cast<uint64_t>(args.integer("seed", 1));
     long long success = 0, collision = 0, timeout = 0, wall = 0, obstacle = 0;
     double steps = 0, ratio = 0;
-    // per kind of scenario (sim::scenarioKind)
-    long long kind_n[sim::kNumScenarioKinds] = {}, kind_success[sim::kNumScenarioKinds] = {},
-              kind_collision[sim::kNumScenarioKinds] = {};
+    // per kind of scenario (sim::scenarioKind), and the obstacle-between ones per obstacle shape
+    Tally by_kind[sim::kNumScenarioKinds];
+    std::map<std::string, Tally> between_by_shape;
     for (size_t i = 0; i < scenarios.size(); ++i) {
       std::mt19937_64 rng(streamSeed(seed, i, kStreamEvaluation));
       Tracer tracer(*controller, world);
@@ -90,17 +109,16 @@ int main(int argc, char** argv) {
       success += r.outcome == sim::Outcome::Success;
       collision += r.outcome == sim::Outcome::Collision;
       const sim::ScenarioKind kind = sim::scenarioKind(scenarios[i], setup.sim);
-      const int k = static_cast<int>(kind);
-      ++kind_n[k];
-      kind_success[k] += r.outcome == sim::Outcome::Success;
-      kind_collision[k] += r.outcome == sim::Outcome::Collision;
+      const std::string shape = sim::shapeName(scenarios[i].obstacle.shape);
+      by_kind[static_cast<int>(kind)].add(r.outcome);
+      if (kind != sim::ScenarioKind::Clear) between_by_shape[shape].add(r.outcome);
       timeout += r.outcome == sim::Outcome::Timeout;
       wall += r.outcome == sim::Outcome::Collision && r.touched_wall;
       obstacle += r.outcome == sim::Outcome::Collision && r.touched_obstacle;
       steps += r.steps;
       ratio += r.path_length / r.shortest;
       if (args.has("verbose")) {
-        std::cout << nlohmann::json{{"scenario", i}, {"kind", sim::scenarioKindName(kind)}, {"outcome", sim::outcomeName(r.outcome)}, {"steps", r.steps},
+        std::cout << nlohmann::json{{"scenario", i}, {"kind", sim::scenarioKindName(kind)}, {"shape", shape}, {"outcome", sim::outcomeName(r.outcome)}, {"steps", r.steps},
                                     {"decisions", r.decisions}, {"path_ratio", r.path_length / r.shortest}}.dump() << "\n";
       }
     }
@@ -109,10 +127,9 @@ int main(int argc, char** argv) {
                      {"success_rate", success / n}, {"collision_rate", collision / n}, {"timeout_rate", timeout / n},
                      {"wall_collision_rate", wall / n}, {"obstacle_collision_rate", obstacle / n},
                      {"mean_steps", steps / n}, {"mean_path_ratio", ratio / n}};
-    for (int k = 0; k < sim::kNumScenarioKinds; ++k) {
-      const double m = static_cast<double>(std::max(1LL, kind_n[k]));
-      j["by_kind"][sim::scenarioKindName(static_cast<sim::ScenarioKind>(k))] = {{"scenarios", kind_n[k]}, {"success_rate", kind_success[k] / m}, {"collision_rate", kind_collision[k] / m}};
-    }
+    for (int k = 0; k < sim::kNumScenarioKinds; ++k) j["by_kind"][sim::scenarioKindName(static_cast<sim::ScenarioKind>(k))] = by_kind[k].json();
+    j["between_by_shape"] = nlohmann::json::object();
+    for (const auto& kv : between_by_shape) j["between_by_shape"][kv.first] = kv.second.json();
     if (have_policy) j["policy"] = policy_dir;
     std::cout << j.dump() << "\n";
     return 0;

@@ -68,6 +68,20 @@ class ShippedPolicy(unittest.TestCase):
         self.assertEqual(out.returncode, 0, out.stderr)
         core = [json.loads(l) for l in out.stdout.splitlines() if l.startswith('{"decisions"')]
         self.assertEqual(len(core), count, out.stdout)
+        # The summary's groups agree with the per-scenario lines: by kind, and the obstacle-between
+        # scenarios by shape (all 10 in-the-way ones are between).
+        summary = json.loads(out.stdout.splitlines()[-1])
+        between = [c for c in core if c["kind"] != "clear"]
+        self.assertGreaterEqual(len(between), 10)
+        for kind, group in summary["by_kind"].items():
+            mine = [c for c in core if c["kind"] == kind]
+            self.assertEqual(group["scenarios"], len(mine), kind)
+            self.assertAlmostEqual(group["success_rate"] * max(1, len(mine)), sum(c["outcome"] == "success" for c in mine))
+        self.assertEqual(sum(g["scenarios"] for g in summary["between_by_shape"].values()), len(between))
+        for shape, group in summary["between_by_shape"].items():
+            mine = [c for c in between if c["shape"] == shape]
+            self.assertEqual(group["scenarios"], len(mine), shape)
+            self.assertAlmostEqual(group["collision_rate"] * len(mine), sum(c["outcome"] == "collision" for c in mine))
 
         for i, ((episode, outcome, steps), c) in enumerate(zip(graph, core)):
             print("scenario %2d (%s): graph %-9s after %3d periods   in-process %-9s after %3d" %
