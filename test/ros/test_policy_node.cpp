@@ -134,6 +134,24 @@ SonarState sonarState(double t, int state, int count = 224) {
   return m;
 }
 
+/** What a test sees of a q_policy node in one namespace: its wheel commands and status, recorded, and
+ *  publishers of the two halves of its state. */
+struct NodeIo {
+  explicit NodeIo(ros::NodeHandle& nh)
+      : c(nh.subscribe<WheelCommand>("wheel_cmd", 100, [this](const WheelCommand::ConstPtr& m) { cmds.push_back(*m); })),
+        s(nh.subscribe<PolicyStatus>("q_policy/status", 100, [this](const PolicyStatus::ConstPtr& m) { status.push_back(*m); })),
+        po(nh.advertise<TargetObservation>("target/observation", 10)),
+        ps(nh.advertise<SonarState>("sonar/state", 10)) {}
+  /** Both ways connected to the node. */
+  bool connected() const {
+    return po.getNumSubscribers() > 0 && ps.getNumSubscribers() > 0 && c.getNumPublishers() > 0 && s.getNumPublishers() > 0;
+  }
+  std::vector<WheelCommand> cmds;
+  std::vector<PolicyStatus> status;
+  ros::Subscriber c, s;
+  ros::Publisher po, ps;
+};
+
 }  // namespace
 
 TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
@@ -141,18 +159,12 @@ TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
   Spawned node({"rosrun", "yamabico_rl", "q_policy", "__name:=q_policy", "__ns:=handmade", "_policy:=" + dir,
                 "_mode:=execute", "_seed:=1"});
   ros::NodeHandle nh("handmade");
-  std::vector<WheelCommand> cmds;
-  std::vector<PolicyStatus> status;
+  NodeIo io(nh);
   std::vector<visualization_msgs::Marker> markers;
-  ros::Subscriber c = nh.subscribe<WheelCommand>("wheel_cmd", 100, [&](const WheelCommand::ConstPtr& m) { cmds.push_back(*m); });
-  ros::Subscriber s = nh.subscribe<PolicyStatus>("q_policy/status", 100, [&](const PolicyStatus::ConstPtr& m) { status.push_back(*m); });
   ros::Subscriber k = nh.subscribe<visualization_msgs::Marker>("q_policy/marker", 100,
                                                                [&](const visualization_msgs::Marker::ConstPtr& m) { markers.push_back(*m); });
-  ros::Publisher po = nh.advertise<TargetObservation>("target/observation", 10);
-  ros::Publisher ps = nh.advertise<SonarState>("sonar/state", 10);
   ASSERT_TRUE(waitFor([&] {
-    return po.getNumSubscribers() > 0 && ps.getNumSubscribers() > 0 && c.getNumPublishers() > 0 &&
-           s.getNumPublishers() > 0 && k.getNumPublishers() > 0;
+    return io.connected() && k.getNumPublishers() > 0;
   }, 30)) << "the node did not come up";
 
   struct Case {
@@ -170,22 +182,22 @@ TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
   double t = 10.0;
   for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i, t += 0.2) {
     const Case& cs = cases[i];
-    const size_t n = cmds.size();
+    const size_t n = io.cmds.size();
     if (i % 2) {  // either half may come first
-      ps.publish(sonarState(t, cs.sonar));
-      po.publish(obs(t, cs.vision, cs.visible, cs.cx));
+      io.ps.publish(sonarState(t, cs.sonar));
+      io.po.publish(obs(t, cs.vision, cs.visible, cs.cx));
     } else {
-      po.publish(obs(t, cs.vision, cs.visible, cs.cx));
-      ps.publish(sonarState(t, cs.sonar));
+      io.po.publish(obs(t, cs.vision, cs.visible, cs.cx));
+      io.ps.publish(sonarState(t, cs.sonar));
     }
-    ASSERT_TRUE(waitFor([&] { return cmds.size() > n && status.size() > n; }, 10)) << "no command for state " << i;
-    const WheelCommand& cmd = cmds.back();
+    ASSERT_TRUE(waitFor([&] { return io.cmds.size() > n && io.status.size() > n; }, 10)) << "no command for state " << i;
+    const WheelCommand& cmd = io.cmds.back();
     EXPECT_EQ(cmd.header.stamp, ros::Time(t)) << "state " << i;
     const int a = learning::actionIndex({cmd.left, cmd.right});
     if (cs.action >= 0) {
       EXPECT_EQ(a, cs.action) << "state " << i;
     }
-    const PolicyStatus& st = status.back();
+    const PolicyStatus& st = io.status.back();
     EXPECT_EQ(st.header.stamp, ros::Time(t));
     EXPECT_EQ(st.vision_state, cs.state_vision) << "state " << i;
     EXPECT_EQ(st.sonar_state, cs.sonar);
@@ -204,13 +216,13 @@ TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
   EXPECT_NE(markers.back().text.find("St/Fw"), std::string::npos) << markers.back().text;
 
   // A half without its partner gives nothing; an old stamp is ignored.
-  const size_t n = cmds.size();
-  po.publish(obs(t + 1.0, 4, true, 0.5));
-  ps.publish(sonarState(t - 1.0, 10));
-  EXPECT_FALSE(waitFor([&] { return cmds.size() > n; }, 0.5));
+  const size_t n = io.cmds.size();
+  io.po.publish(obs(t + 1.0, 4, true, 0.5));
+  io.ps.publish(sonarState(t - 1.0, 10));
+  EXPECT_FALSE(waitFor([&] { return io.cmds.size() > n; }, 0.5));
 
   // A quantizer running another map: the node stops, naming both state counts.
-  ps.publish(sonarState(t + 2.0, 10, 140));
+  io.ps.publish(sonarState(t + 2.0, 10, 140));
   ASSERT_TRUE(waitFor([&] { return !node.running(); }, 10)) << "the node kept running";
   EXPECT_NE(node.exitStatus(), 0);
   std::system(("rm -rf '" + dir + "'").c_str());
@@ -227,20 +239,13 @@ TEST(PolicyNode, APolicyWithoutReversingActionsNeverSendsOne) {
   Spawned node({"rosrun", "yamabico_rl", "q_policy", "__name:=q_policy", "__ns:=masked", "_policy:=" + dir,
                 "_mode:=execute", "_seed:=1"});
   ros::NodeHandle nh("masked");
-  std::vector<WheelCommand> cmds;
-  std::vector<PolicyStatus> status;
-  ros::Subscriber c = nh.subscribe<WheelCommand>("wheel_cmd", 100, [&](const WheelCommand::ConstPtr& m) { cmds.push_back(*m); });
-  ros::Subscriber s = nh.subscribe<PolicyStatus>("q_policy/status", 100, [&](const PolicyStatus::ConstPtr& m) { status.push_back(*m); });
-  ros::Publisher po = nh.advertise<TargetObservation>("target/observation", 10);
-  ros::Publisher ps = nh.advertise<SonarState>("sonar/state", 10);
-  ASSERT_TRUE(waitFor([&] {
-    return po.getNumSubscribers() > 0 && ps.getNumSubscribers() > 0 && c.getNumPublishers() > 0 && s.getNumPublishers() > 0;
-  }, 30)) << "the node did not come up";
-  po.publish(obs(10.0, 8, true, 0.9));
-  ps.publish(sonarState(10.0, 150));
-  ASSERT_TRUE(waitFor([&] { return !cmds.empty() && !status.empty(); }, 10)) << "no command";
-  const int a = learning::actionIndex({cmds.back().left, cmds.back().right});
-  const PolicyStatus& st = status.back();
+  NodeIo io(nh);
+  ASSERT_TRUE(waitFor([&] { return io.connected(); }, 30)) << "the node did not come up";
+  io.po.publish(obs(10.0, 8, true, 0.9));
+  io.ps.publish(sonarState(10.0, 150));
+  ASSERT_TRUE(waitFor([&] { return !io.cmds.empty() && !io.status.empty(); }, 10)) << "no command";
+  const int a = learning::actionIndex({io.cmds.back().left, io.cmds.back().right});
+  const PolicyStatus& st = io.status.back();
   EXPECT_EQ(st.state, h.space.index(8, 150));
   EXPECT_EQ(st.action, a);
   for (int b : {0, 1, 3}) {  // Bw/Bw, Bw/St, St/Bw
@@ -296,18 +301,13 @@ TEST(PolicyNode, BadPoliciesAndParametersAreRefused) {
 TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
   // launch/q_policy.launch runs q_policy in learn mode from zero (policy_node.test), max_episodes 2.
   ros::NodeHandle nh;
+  NodeIo io(nh);
   std::string save_dir;
   ASSERT_TRUE(ros::param::get("/q_policy/save_dir", save_dir));
   double alpha = 0, step_reward = 0, collision_reward = 0;
   ASSERT_TRUE(ros::param::get("/q_policy/learning/alpha", alpha));
   ASSERT_TRUE(ros::param::get("/q_policy/learning/step_reward", step_reward));
   ASSERT_TRUE(ros::param::get("/q_policy/learning/collision_reward", collision_reward));
-  std::vector<WheelCommand> cmds;
-  std::vector<PolicyStatus> status;
-  ros::Subscriber c = nh.subscribe<WheelCommand>("wheel_cmd", 100, [&](const WheelCommand::ConstPtr& m) { cmds.push_back(*m); });
-  ros::Subscriber s = nh.subscribe<PolicyStatus>("q_policy/status", 100, [&](const PolicyStatus::ConstPtr& m) { status.push_back(*m); });
-  ros::Publisher po = nh.advertise<TargetObservation>("target/observation", 10);
-  ros::Publisher ps = nh.advertise<SonarState>("sonar/state", 10);
   ros::Publisher pe = nh.advertise<EpisodeEvent>("episode", 10);
   // The node's diagnostics count the episode events it received: the test waits for each event to
   // be in before it sends the states of that stamp (they come on other connections).
@@ -322,15 +322,14 @@ TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
         }
       });
   ASSERT_TRUE(waitFor([&] {
-    return po.getNumSubscribers() > 0 && ps.getNumSubscribers() > 0 && pe.getNumSubscribers() > 0 &&
-           c.getNumPublishers() > 0 && s.getNumPublishers() > 0;
+    return io.connected() && pe.getNumSubscribers() > 0;
   }, 30));
   const learning::StateSpace space(11, 224);
   auto state = [&](double t, int v, int so) {
-    const size_t n = status.size();
-    po.publish(obs(t, v, v < 9, v < 9 ? 0.5 : 0.0));
-    ps.publish(sonarState(t, so));
-    EXPECT_TRUE(waitFor([&] { return status.size() > n; }, 10)) << "no answer at " << t;
+    const size_t n = io.status.size();
+    io.po.publish(obs(t, v, v < 9, v < 9 ? 0.5 : 0.0));
+    io.ps.publish(sonarState(t, so));
+    EXPECT_TRUE(waitFor([&] { return io.status.size() > n; }, 10)) << "no answer at " << t;
   };
   auto end = [&](double t, uint32_t episode, uint8_t outcome) {
     EpisodeEvent e;
@@ -344,28 +343,28 @@ TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
   // Episode 0: one decision, then success (the event first, then the terminal state and the next
   // episode's first state at the same stamp).
   state(1.0, 4, 10);
-  ASSERT_EQ(status.back().role, "decide");
-  const int a0 = status.back().action;
-  EXPECT_GT(status.back().temperature, 0.0);
+  ASSERT_EQ(io.status.back().role, "decide");
+  const int a0 = io.status.back().action;
+  EXPECT_GT(io.status.back().temperature, 0.0);
   end(1.2, 0, EpisodeEvent::SUCCESS);
   state(1.2, 5, 10);
-  EXPECT_EQ(status.back().role, "terminal");
-  EXPECT_EQ(status.back().outcome, "success");
+  EXPECT_EQ(io.status.back().role, "terminal");
+  EXPECT_EQ(io.status.back().outcome, "success");
   const double expect = alpha * (1.0 + step_reward);
-  EXPECT_DOUBLE_EQ(status.back().q[0], 0.0);
+  EXPECT_DOUBLE_EQ(io.status.back().q[0], 0.0);
   state(1.2, 4, 10);  // episode 1's first state: the updated entry shows in its Q values
-  EXPECT_EQ(status.back().role, "decide");
-  EXPECT_EQ(status.back().episode, 1u);
-  EXPECT_DOUBLE_EQ(status.back().q[a0], expect);
-  EXPECT_EQ(status.back().episodes, 1u);
-  EXPECT_DOUBLE_EQ(status.back().success_rate, 1.0);
-  const int a1 = status.back().action;
+  EXPECT_EQ(io.status.back().role, "decide");
+  EXPECT_EQ(io.status.back().episode, 1u);
+  EXPECT_DOUBLE_EQ(io.status.back().q[a0], expect);
+  EXPECT_EQ(io.status.back().episodes, 1u);
+  EXPECT_DOUBLE_EQ(io.status.back().success_rate, 1.0);
+  const int a1 = io.status.back().action;
   // Episode 1 ends in a collision after one period: the second episode, so the node saves and stops.
   // When it sampled a0 again, that entry takes the collision's terminal update too.
   const double saved = a1 == a0 ? (1.0 - alpha) * expect + alpha * (collision_reward + step_reward) : expect;
   end(1.4, 1, EpisodeEvent::COLLISION);
   state(1.4, 9, 200);
-  EXPECT_EQ(status.back().outcome, "collision");
+  EXPECT_EQ(io.status.back().outcome, "collision");
   ASSERT_TRUE(waitFor([&] {
     struct stat st;
     return stat((save_dir + "/q_table.txt").c_str(), &st) == 0;

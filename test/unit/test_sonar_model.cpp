@@ -15,6 +15,15 @@ Scenario facing(double x, double y, double theta) {
   s.target_y = 2.6;
   return s;
 }
+
+/** The exact sonar readings of a world built with `c` and reset to `s`. */
+std::vector<SonarReading> readings(const SimConfig& c, const Scenario& s) {
+  World w(c);
+  w.reset(s);
+  std::vector<SonarReading> r;
+  w.sonarExact(r);
+  return r;
+}
 }  // namespace
 
 TEST(Sonar, TwelveAtThirtyDegreesFrontOnesFirst) {
@@ -92,30 +101,15 @@ TEST(Sonar, ABoxCornerOnIsSilentUnlessCornersEcho) {
   s.obstacle.theta = deg2rad(45.0);
   const double corner = 1.8 - 0.15 * std::sqrt(2.0) - 1.2;  // the near corner from sonar 3's transducer
   SimConfig c;
-  std::vector<SonarReading> r;
-  {
-    World w(c);
-    w.reset(s);
-    w.sonarExact(r);
-    EXPECT_DOUBLE_EQ(r[3].range, c.sonar.max_range);  // the default: planes only
-  }
+  EXPECT_DOUBLE_EQ(readings(c, s)[3].range, c.sonar.max_range);  // the default: planes only
   c.sonar.corner_echo_range = 1.0;
-  {
-    World w(c);
-    w.reset(s);
-    w.sonarExact(r);
-    EXPECT_NEAR(r[3].range, corner, 1e-3);
-    // the corner is about 45 deg off the axes of sonars 2 and 4 (15 deg half-cones): they do not hear it
-    EXPECT_GT(r[2].range, corner + 0.1);
-    EXPECT_GT(r[4].range, corner + 0.1);
-  }
+  const std::vector<SonarReading> r = readings(c, s);
+  EXPECT_NEAR(r[3].range, corner, 1e-3);
+  // the corner is about 45 deg off the axes of sonars 2 and 4 (15 deg half-cones): they do not hear it
+  EXPECT_GT(r[2].range, corner + 0.1);
+  EXPECT_GT(r[4].range, corner + 0.1);
   c.sonar.corner_echo_range = corner - 0.05;  // a corner beyond the range stays silent
-  {
-    World w(c);
-    w.reset(s);
-    w.sonarExact(r);
-    EXPECT_DOUBLE_EQ(r[3].range, c.sonar.max_range);
-  }
+  EXPECT_DOUBLE_EQ(readings(c, s)[3].range, c.sonar.max_range);
 }
 
 TEST(Sonar, ACornerEchoesOnlyInLineOfSight) {
@@ -126,23 +120,14 @@ TEST(Sonar, ACornerEchoesOnlyInLineOfSight) {
   c.sonar.corner_echo_range = 2.5;
   const Scenario free = facing(1.2, 1.2, deg2rad(225.0));
   const double tx = 1.2 - c.sonar.ring_radius / std::sqrt(2.0);  // sonar 3's transducer at (tx, tx)
-  std::vector<SonarReading> r;
-  {
-    World w(c);
-    w.reset(free);
-    w.sonarExact(r);
-    EXPECT_NEAR(r[3].range, tx * std::sqrt(2.0), 1e-3);
-  }
+  EXPECT_NEAR(readings(c, free)[3].range, tx * std::sqrt(2.0), 1e-3);
   Scenario hidden = free;
   hidden.obstacle.shape = Obstacle::Shape::Box;
   hidden.obstacle.x = hidden.obstacle.y = 0.7;
   hidden.obstacle.width = 0.8;
   hidden.obstacle.height = 0.1;
   hidden.obstacle.theta = deg2rad(175.0);
-  World w(c);
-  w.reset(hidden);
-  w.sonarExact(r);
-  EXPECT_DOUBLE_EQ(r[3].range, c.sonar.max_range);
+  EXPECT_DOUBLE_EQ(readings(c, hidden)[3].range, c.sonar.max_range);
 }
 
 TEST(Sonar, NoiseIsSeededAndBounded) {
