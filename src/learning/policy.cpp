@@ -35,7 +35,27 @@ std::vector<std::string> listDir(const std::string& dir) {
   return names;
 }
 
+/** True for a temporary file that writeFileAtomically() leaves when killed while writing one of a
+ * policy directory's own files: "<name>.tmp.XXXXXX". */
+bool isPolicyTemporary(const std::string& name) {
+  const auto at = name.find(".tmp.");
+  if (at == std::string::npos || name.size() != at + 5 + 6) return false;
+  const std::string base = name.substr(0, at);
+  static const char* const kOwn[] = {"q_table.txt", "config.yaml", "summary.json", "learning_curve.csv",
+                                     "learning_curve.png"};
+  for (const char* own : kOwn) {
+    if (base == own) return true;
+  }
+  return base.rfind("som_", 0) == 0 && base.size() > 8 && base.substr(base.size() - 4) == ".map";
+}
+
 }  // namespace
+
+void removeStaleTemporaries(const std::string& dir) {
+  for (const std::string& name : listDir(dir)) {
+    if (isPolicyTemporary(name)) std::remove((dir + "/" + name).c_str());
+  }
+}
 
 std::string contentHash(const std::string& bytes) {
   uint64_t h = 1469598103934665603ULL;
@@ -59,9 +79,14 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   if (q.states() != vision_states * sonar_states) throw PolicyError("the Q table does not fit the map's state space");
   const std::string map_text = sonar::somMapToString(map);
   const std::string map_name = "som_" + contentHash(map_text) + ".map";
+  removeStaleTemporaries(dir);
   writeFileAtomically(dir + "/" + map_name, map_text);
-  if (!config_yaml.empty()) writeFileAtomically(dir + "/config.yaml", config_yaml);
-  if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", summary_json);
+  // The config rarely changes between saves into one directory (the policy node saves the same one
+  // periodically): written only when it does, so that such saves have no window for a mismatch.
+  std::string current_config;
+  if (!config_yaml.empty() && !(readFile(dir + "/config.yaml", current_config) && current_config == config_yaml)) {
+    writeFileAtomically(dir + "/config.yaml", config_yaml);
+  }
 
   std::string text;
   text.reserve(static_cast<size_t>(q.states()) * 9 * 12 + 256);
@@ -70,6 +95,8 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   text += "sonar_states " + std::to_string(sonar_states) + "\n";
   text += "actions " + std::to_string(q.actions()) + "\n";
   text += "map " + map_name + "\n";
+  text += "config " + (config_yaml.empty() ? std::string("none") : contentHash(config_yaml)) + "\n";
+  text += "summary " + (summary_json.empty() ? std::string("none") : contentHash(summary_json)) + "\n";
   text += "values\n";
   char buf[32];
   for (int s = 0; s < q.states(); ++s) {
@@ -81,6 +108,9 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   }
   text += "end\n";
   writeFileAtomically(dir + "/q_table.txt", text);  // the commit point
+  // After the commit, so that a save killed while writing the table leaves the previous table with its
+  // own summary; killed in the short moment after it, the summary is the previous one and dropped.
+  if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", summary_json);
   for (const std::string& name : listDir(dir)) {     // maps no table names any more
     if (name != map_name && name.rfind("som_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".map") {
       std::remove((dir + "/" + name).c_str());
@@ -99,11 +129,18 @@ Policy loadPolicy(const std::string& dir, const PolicyExpectation& expect) {
   std::string magic, key, map_name;
   int version = 0, vision = 0, sonar_states = 0, actions = 0;
   if (!(in >> magic >> version) || magic != "yamabico_q_table") throw fail("not a yamabico Q table");
-  if (version != kPolicyVersion) throw fail("version " + std::to_string(version) + " (this build reads " + std::to_string(kPolicyVersion) + ")");
+  if (version != 1 && version != kPolicyVersion) {
+    throw fail("version " + std::to_string(version) + " (this build reads 1 and " + std::to_string(kPolicyVersion) + ")");
+  }
   if (!(in >> key >> vision) || key != "vision_states") throw fail("expected 'vision_states N'");
   if (!(in >> key >> sonar_states) || key != "sonar_states") throw fail("expected 'sonar_states N'");
   if (!(in >> key >> actions) || key != "actions") throw fail("expected 'actions N'");
   if (!(in >> key >> map_name) || key != "map") throw fail("expected 'map FILE'");
+  std::string config_hash, summary_hash;  // version 2: the hashes of the config and summary saved with it
+  if (version >= 2) {
+    if (!(in >> key >> config_hash) || key != "config") throw fail("expected 'config HASH'");
+    if (!(in >> key >> summary_hash) || key != "summary") throw fail("expected 'summary HASH'");
+  }
   if (!(in >> key) || key != "values") throw fail("expected 'values'");
   if (vision < 1 || sonar_states < 129 || actions != kNumActions || vision > 1000 || sonar_states > 1000000) {
     throw fail("implausible dimensions " + std::to_string(vision) + " x " + std::to_string(sonar_states) + " x " + std::to_string(actions));
@@ -142,8 +179,24 @@ Policy loadPolicy(const std::string& dir, const PolicyExpectation& expect) {
     throw PolicyError(mpath + ": a " + std::to_string(p.map.nodeCount()) + "-node map does not give the table's " +
                       std::to_string(sonar_states) + " sonar states");
   }
-  readFile(dir + "/config.yaml", p.config_yaml);
-  readFile(dir + "/summary.json", p.summary_json);
+  const std::string cpath = dir + "/config.yaml";
+  const bool have_config = readFile(cpath, p.config_yaml);
+  if (version >= 2) {
+    if (config_hash == "none") {
+      p.config_yaml.clear();  // saved without one: whatever config.yaml is there belongs to no table
+    } else if (!have_config) {
+      throw PolicyError("cannot read " + cpath + ", the configuration " + qpath + " was trained under");
+    } else if (contentHash(p.config_yaml) != config_hash) {
+      throw PolicyError(cpath + " is not the configuration " + qpath + " was saved with (its hash is " +
+                        contentHash(p.config_yaml) + ", the table names " + config_hash +
+                        "): a save into this directory was interrupted between the two files, or one was "
+                        "edited; save the policy again or restore the pair");
+    }
+  }
+  if (readFile(dir + "/summary.json", p.summary_json) && version >= 2 && contentHash(p.summary_json) != summary_hash) {
+    p.summary_json.clear();  // another save's summary: not this table's
+    p.summary_matches = false;
+  }
   return p;
 }
 

@@ -56,7 +56,8 @@ def pattern():
     return q
 
 
-def write_policy(d, q, map_hash_ok=True, truncate=False):
+def write_policy(d, q, map_hash_ok=True, truncate=False, config=None, config_hash_ok=True):
+    """Version 1 without @p config; version 2 with it: config.yaml and its hash in the header."""
     os.makedirs(d, exist_ok=True)
     weights = "\n".join(" ".join("%.3f" % (0.2 + 0.1 * ((n + i) % 8)) for i in range(7)) for n in range(FAR))
     text = ("yamabico_som 1\n# synthetic\ninputs 7\ncols 2\nrows 2\ntopology rectangular\nmax_range 2.5\n"
@@ -67,9 +68,14 @@ def write_policy(d, q, map_hash_ok=True, truncate=False):
     rows = [" ".join("%.17g" % x for x in q[v][s]) for v in range(VISION) for s in range(SONAR)]
     if truncate:
         rows = rows[:-3]
+    header = "yamabico_q_table 1\nvision_states %d\nsonar_states %d\nactions 9\nmap %s\n" % (VISION, SONAR, name)
+    if config is not None:
+        with open(os.path.join(d, "config.yaml"), "wb") as f:
+            f.write(config.encode())
+        chash = fnv1a64(config.encode()) if config_hash_ok else "0" * 16
+        header = header.replace("yamabico_q_table 1", "yamabico_q_table 2") + "config %s\nsummary none\n" % chash
     with open(os.path.join(d, "q_table.txt"), "w") as f:
-        f.write("yamabico_q_table 1\nvision_states %d\nsonar_states %d\nactions 9\nmap %s\nvalues\n%s\nend\n"
-                % (VISION, SONAR, name, "\n".join(rows)))
+        f.write("%svalues\n%s\nend\n" % (header, "\n".join(rows)))
 
 
 def run(policy, out):
@@ -199,6 +205,17 @@ class TestRefused(unittest.TestCase):
         d = os.path.join(self.tmp.name, "badmap")
         write_policy(d, pattern(), map_hash_ok=False)
         self.refused(d, "does not match its hash")
+
+    def test_version_2_with_its_config(self):
+        d = os.path.join(self.tmp.name, "v2")
+        write_policy(d, pattern(), config="learning:\n  reverse_actions: true\n")
+        p = run(d, os.path.join(self.tmp.name, "plots"))
+        self.assertEqual(p.returncode, 0, p.stderr)
+
+    def test_version_2_with_another_saves_config(self):
+        d = os.path.join(self.tmp.name, "v2bad")
+        write_policy(d, pattern(), config="learning:\n  reverse_actions: true\n", config_hash_ok=False)
+        self.refused(d, "is not the configuration")
 
     def test_not_a_table(self):
         d = os.path.join(self.tmp.name, "garbage")

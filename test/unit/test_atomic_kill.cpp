@@ -3,9 +3,11 @@
 // contents A and B; the parent SIGKILLs it at seeded random moments (after 0, 1 or 2 whole saves, a
 // seeded fraction of a save's duration into the next). After every kill both load, and each gives
 // exactly A or B (the table with its own map, never a mixture, never a corrupt file);
-// the temporary files the killed saves leave behind do not disturb a later load or save.
-// (config.yaml and summary.json are written before the table, outside its commit point: the test
-// prints how often they belong to the other save, it does not require them to match.)
+// the temporary files the killed saves leave behind do not disturb a later load, and the next save
+// removes them. config.yaml and summary.json have fixed names and are written before the table, so a
+// kill between them and the table leaves the previous table with the next save's config: the policy
+// is then refused with a message that says so (never loaded with the other config), and a summary
+// that is not the table's is dropped.
 // Also: corrupt policy and map files are refused with a message naming the file.
 #include <gtest/gtest.h>
 
@@ -52,6 +54,7 @@ struct Content {
   learning::QTable q{1, 1};
   sonar::KohonenMap map{1, 1, sonar::Topology::kRectangular, 7, 2.5};
   std::string config;
+  std::string summary;
 };
 
 /** A 12x8 map (the shipped size) and its 11 x 224 x 9 table, all drawn from @p seed. */
@@ -67,11 +70,12 @@ Content makeContent(unsigned seed) {
   c.q = learning::QTable(kVision * (96 + 128), learning::kNumActions);
   for (double& v : c.q.values()) v = u(rng) - 0.5;
   c.config = "content: " + std::to_string(seed) + "\n";
+  c.summary = "{\"content\": " + std::to_string(seed) + "}\n";
   return c;
 }
 
 void saveBoth(const std::string& dir, const Content& c) {
-  learning::savePolicy(dir + "/policy", c.q, c.map, kVision, c.config, "{}\n");
+  learning::savePolicy(dir + "/policy", c.q, c.map, kVision, c.config, c.summary);
   sonar::saveSomMap(dir + "/map.som", c.map);
 }
 
@@ -95,9 +99,17 @@ void writeRaw(const std::string& path, const std::string& bytes) {
 
 }  // namespace
 
-TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
+// The parameter: A and B share one config (as the policy node's periodic saves do: the config is then
+// written once, and no kill can leave a mismatch), or each has its own (a retraining into the same
+// directory: a kill between the config and the table leaves a policy that is refused, saying why).
+class AtomicKillSave : public ::testing::TestWithParam<bool> {};
+
+TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
+  const bool same_config = GetParam();
   TempDir tmp;
-  const Content a = makeContent(1), b = makeContent(2);
+  const Content a = makeContent(1);
+  Content b = makeContent(2);
+  if (same_config) b.config = a.config;
   ASSERT_FALSE(a.q == b.q);
   ASSERT_FALSE(a.map == b.map);
   saveBoth(tmp.path, a);  // something to load even if the first kill comes before the first save
@@ -115,7 +127,7 @@ TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
   std::mt19937 rng(kSeed);
   std::uniform_int_distribution<int> whole(0, 2);
   std::uniform_real_distribution<double> fraction(0.0, 1.0);
-  int seen_a = 0, seen_b = 0, config_mismatches = 0, max_tmp = 0;
+  int seen_a = 0, seen_b = 0, refused = 0, summaries_dropped = 0, max_tmp = 0;
   long long completed = 0, waited = 0;
   for (int k = 0; k < kKills; ++k) {
     const int n = whole(rng);
@@ -160,18 +172,30 @@ TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     while (read(fds[0], &c, 1) == 1) completed += c == 's';
     close(fds[0]);
 
-    // Both load, and each is exactly A or B.
+    // Both load, and each is exactly A or B; or the policy is refused because its config is the other's.
     learning::Policy p;
+    bool loaded = false;
     try {
       p = learning::loadPolicy(tmp.path + "/policy", {kVision, 96 + 128});
+      loaded = true;
+    } catch (const learning::PolicyError& e) {
+      const std::string what = e.what();
+      ASSERT_NE(what.find("is not the configuration"), std::string::npos) << "kill " << k << ": " << what;
+      ++refused;
     } catch (const std::exception& e) {
       FAIL() << "kill " << k << ": the policy does not load: " << e.what();
     }
-    const bool is_a = p.q == a.q, is_b = p.q == b.q;
-    ASSERT_TRUE(is_a || is_b) << "kill " << k << ": the table is neither A nor B";
-    ASSERT_TRUE(p.map == (is_a ? a.map : b.map)) << "kill " << k << ": the table came with the other content's map";
-    (is_a ? seen_a : seen_b)++;
-    config_mismatches += p.config_yaml != (is_a ? a.config : b.config);
+    if (loaded) {
+      const bool is_a = p.q == a.q, is_b = p.q == b.q;
+      ASSERT_TRUE(is_a || is_b) << "kill " << k << ": the table is neither A nor B";
+      const Content& own = is_a ? a : b;
+      ASSERT_TRUE(p.map == own.map) << "kill " << k << ": the table came with the other content's map";
+      ASSERT_EQ(p.config_yaml, own.config) << "kill " << k << ": the table came with the other content's config";
+      ASSERT_TRUE(p.summary_json == own.summary || (p.summary_json.empty() && !p.summary_matches))
+          << "kill " << k << ": the table came with the other content's summary";
+      summaries_dropped += !p.summary_matches;
+      (is_a ? seen_a : seen_b)++;
+    }
     sonar::KohonenMap m{1, 1, sonar::Topology::kRectangular, 7, 2.5};
     try {
       m = sonar::loadSomMap(tmp.path + "/map.som");
@@ -181,14 +205,16 @@ TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     ASSERT_TRUE(m == a.map || m == b.map) << "kill " << k << ": the map file is neither A's nor B's";
     max_tmp = std::max(max_tmp, countTemporaries(tmp.path));
   }
-  std::printf("%d kills: policy A %d times, B %d times; %lld saves completed; config.yaml of the other save %d "
-              "times; up to %d leftover temporary files\n",
-              kKills, seen_a, seen_b, completed, config_mismatches, max_tmp);
+  std::printf("%s: %d kills: policy A %d times, B %d times, refused (the other save's config.yaml) %d times; "
+              "%lld saves completed; the other save's summary dropped %d times; up to %d leftover temporary "
+              "files\n",
+              same_config ? "one config" : "two configs", kKills, seen_a, seen_b, refused, completed, summaries_dropped, max_tmp);
   // The kills fell across the alternation (else the test would not test anything).
   EXPECT_GE(completed, waited);
   EXPECT_GT(waited, 0);
   EXPECT_GT(seen_a, 0);
   EXPECT_GT(seen_b, 0);
+  if (same_config) EXPECT_EQ(refused, 0) << "with one config every kill leaves a loadable policy";
 
   // The leftovers do not disturb a later save and load.
   saveBoth(tmp.path, b);
@@ -202,7 +228,11 @@ TEST(AtomicKill, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     maps += n.rfind("som_", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".map") == 0;
   }
   EXPECT_EQ(maps, 1) << "the policy directory keeps exactly the map its table names";
+  EXPECT_EQ(countTemporaries(tmp.path + "/policy"), 0) << "the save removes what the killed saves left";
 }
+
+INSTANTIATE_TEST_SUITE_P(Configs, AtomicKillSave, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "OneConfig" : "TwoConfigs"; });
 
 // What test_learning and test_kohonen_io do not cover yet: the message names the file for every kind
 // of damage (empty, binary garbage, cut anywhere, a missing map).

@@ -173,6 +173,77 @@ TEST(Policy, SaveLoadRoundTripsExactly) {
   EXPECT_NO_THROW(loadPolicy(dir));
 }
 
+// The table names the hashes of the config.yaml and summary.json saved with it: another save's config
+// (a save interrupted between the files) is refused, another save's summary dropped; a version-1 table
+// (no hashes) loads with whatever config.yaml is there.
+TEST(Policy, TheTableNamesItsConfigAndSummary) {
+  const std::string dir = tempDir();
+  QTable q(11 * 136, 9);
+  q.set(5, 2, 0.25);
+  savePolicy(dir, q, smallMap(), 11, "learning: {reverse_actions: false}\n", "{\"episodes\": 1}\n");
+  Policy p = loadPolicy(dir, {11, 136});
+  EXPECT_EQ(p.summary_json, "{\"episodes\": 1}\n");
+  EXPECT_TRUE(p.summary_matches);
+
+  std::ofstream(dir + "/summary.json") << "{\"episodes\": 2}\n";  // the next save's, its table not written
+  p = loadPolicy(dir, {11, 136});
+  EXPECT_TRUE(p.q == q);
+  EXPECT_EQ(p.summary_json, "");
+  EXPECT_FALSE(p.summary_matches);
+
+  std::ofstream(dir + "/config.yaml") << "learning: {reverse_actions: true}\n";
+  try {
+    loadPolicy(dir, {11, 136});
+    ADD_FAILURE() << "accepted another save's config.yaml";
+  } catch (const PolicyError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not the configuration"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("interrupted"), std::string::npos) << e.what();
+  }
+  std::remove((dir + "/config.yaml").c_str());
+  try {
+    loadPolicy(dir, {11, 136});
+    ADD_FAILURE() << "accepted a table without the config it was saved with";
+  } catch (const PolicyError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read"), std::string::npos) << e.what();
+  }
+
+  // Version 1: the same table without the two hash lines.
+  std::string text;
+  {
+    std::ifstream f(dir + "/q_table.txt");
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  ASSERT_EQ(text.rfind("yamabico_q_table 2\n", 0), 0u) << text.substr(0, 40);
+  text.replace(0, 18, "yamabico_q_table 1");
+  text.erase(text.find("config "), text.find("values\n") - text.find("config "));
+  std::ofstream(dir + "/q_table.txt") << text;
+  std::ofstream(dir + "/config.yaml") << "learning: {reverse_actions: true}\n";
+  p = loadPolicy(dir, {11, 136});
+  EXPECT_TRUE(p.q == q);
+  EXPECT_EQ(p.config_yaml, "learning: {reverse_actions: true}\n");
+  EXPECT_EQ(p.summary_json, "{\"episodes\": 2}\n");
+
+  // Saved without a config: a config.yaml left there belongs to no table and is not read.
+  savePolicy(dir, q, smallMap(), 11, "", "");
+  p = loadPolicy(dir, {11, 136});
+  EXPECT_EQ(p.config_yaml, "");
+}
+
+// What killed saves leave ("<file>.tmp.XXXXXX" of the policy's own files) is removed by the next save;
+// other files are not touched.
+TEST(Policy, ASaveRemovesTheTemporariesOfKilledSaves) {
+  const std::string dir = tempDir();
+  const char* const leftovers[] = {"q_table.txt.tmp.a1B2c3", "config.yaml.tmp.XXXXXX", "summary.json.tmp.000000",
+                                   "som_0123456789abcdef.map.tmp.zzzzzz", "learning_curve.csv.tmp.Ab12Cd"};
+  const char* const kept[] = {"notes.txt", "q_table.txt.tmp.toolong", "mine.yaml.tmp.abcdef", "q_table.txt.bak"};
+  for (const char* n : leftovers) std::ofstream(dir + "/" + n) << "x";
+  for (const char* n : kept) std::ofstream(dir + "/" + n) << "x";
+  savePolicy(dir, QTable(11 * 136, 9), smallMap(), 11, "", "");
+  for (const char* n : leftovers) EXPECT_FALSE(std::ifstream(dir + "/" + n).good()) << n;
+  for (const char* n : kept) EXPECT_TRUE(std::ifstream(dir + "/" + n).good()) << n;
+  EXPECT_NO_THROW(loadPolicy(dir, {11, 136}));
+}
+
 TEST(Policy, MismatchedOrCorruptPoliciesAreRefused) {
   const std::string dir = tempDir();
   QTable q(11 * 136, 9);

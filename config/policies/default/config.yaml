@@ -34,6 +34,7 @@ sim:
     fov_deg: 30
     rays: 7
     max_incidence_deg: 20
+    corner_echo_range: 0
     noise_stddev: 0
     dropout_prob: 0
   camera:
@@ -93,6 +94,7 @@ som:
 train:
   seed: 4
   workers: 1
+  batch: 0
   exploration_steps: 60000
   max_episodes: 24000
   max_seconds: 600

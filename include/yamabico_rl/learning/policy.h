@@ -7,22 +7,30 @@
  *   - config.yaml      the configuration it was trained under (sections sim, tracker, quantizer, som, train);
  *   - summary.json     the training summary; learning_curve.csv and learning_curve.png.
  *
- * q_table.txt, version 1 (text, one value per field, '#' lines are comments):
+ * q_table.txt, version 2 (text, whitespace-separated):
  * @code
- *   yamabico_q_table 1
+ *   yamabico_q_table 2
  *   vision_states 11
  *   sonar_states 224
  *   actions 9
  *   map som_0123456789abcdef.map
+ *   config 0123456789abcdef      (contentHash of the config.yaml saved with it, or none)
+ *   summary 0123456789abcdef     (contentHash of the summary.json saved with it, or none)
  *   values
  *   <vision_states * sonar_states lines of 9 numbers, row s = v * sonar_states + sonar, %.17g>
  *   end
  * @endcode
- * Saving writes the map, the config and the summary first, each atomically, and q_table.txt last,
- * atomically: it is the commit point. A save killed at any moment leaves the previous policy loadable
- * (its q_table.txt still names its own map) or the new one, never a mixture. Loading checks the
- * header, the dimensions against the map, the map's hash, and that every value is finite; anything
- * else is refused with a message naming the file and what is wrong.
+ * Saving removes the temporaries of earlier killed saves, writes the map and the config (only when it
+ * changed), each atomically, then q_table.txt, atomically: it is the commit point; then the summary.
+ * A save killed at any moment leaves the previous table loadable with its own map (content-addressed)
+ * or the new one, never a mixture. config.yaml and summary.json have fixed names, so a save killed
+ * between one of them and the table can leave a table with another save's file: the table's hashes
+ * tell. A config that is not the table's is refused (it decides the actions and the simulator the
+ * table is read with); a summary that is not the table's is dropped (Policy::summary_matches false).
+ * Saves with an unchanged config (the policy node's periodic ones) can therefore never be refused. Version 1
+ * tables (no hashes) still load, their config.yaml taken as it is. Loading checks the header, the
+ * dimensions against the map, the map's hash, the config's hash, and that every value is finite;
+ * anything else is refused with a message naming the file and what is wrong.
  */
 #include <stdexcept>
 #include <string>
@@ -33,7 +41,7 @@
 namespace yamabico_rl {
 namespace learning {
 
-constexpr int kPolicyVersion = 1;
+constexpr int kPolicyVersion = 2;
 
 /** @brief A policy directory that cannot be used (missing, corrupt, mismatched). */
 class PolicyError : public std::runtime_error {
@@ -45,7 +53,8 @@ struct Policy {
   QTable q{1, 1};
   sonar::KohonenMap map{1, 1, sonar::Topology::kRectangular, 7, 1.0};
   std::string config_yaml;   //!< the text of config.yaml ("" when absent)
-  std::string summary_json;  //!< the text of summary.json ("" when absent)
+  std::string summary_json;  //!< the text of summary.json ("" when absent or another save's)
+  bool summary_matches = true;  //!< false: summary.json was written by another save than q_table.txt's
 };
 
 /** @brief What a loader requires; 0 accepts anything. */
@@ -56,6 +65,10 @@ struct PolicyExpectation {
 
 /** @brief 64-bit FNV-1a of a string, as 16 hex digits (names the map file). */
 std::string contentHash(const std::string& bytes);
+
+/** @brief Removes what killed saves left in @p dir: "<file>.tmp.XXXXXX" for the policy's own files.
+ * One process saves into a policy directory at a time (savePolicy calls it first). */
+void removeStaleTemporaries(const std::string& dir);
 
 /** @brief Writes a policy directory (created when missing). */
 void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap& map, int vision_states,
