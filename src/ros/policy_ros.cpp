@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <visualization_msgs/Marker.h>
 
@@ -22,6 +21,7 @@
 #include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/train_setup.h"
 #include "yamabico_rl/ros/names.h"
+#include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
 #include "yamabico_rl/sonar/som_file.h"
 
@@ -1071,22 +1071,11 @@ void PolicyRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
 // mode the table is saved when the nodelet is unloaded; shutdown_when_done and a quantizer with
 // another map end the whole manager, as they end the node.
 
-class QPolicyNodelet : public nodelet::Nodelet {
+class QPolicyNodelet : public WrapperNodelet<PolicyRos> {
  public:
   ~QPolicyNodelet() override {
-    if (impl_) impl_->save();
+    if (wrapper()) wrapper()->save();  // learn mode: the table as it is when the nodelet is unloaded
   }
-
- private:
-  void onInit() override {
-    try {
-      impl_ = std::make_unique<PolicyRos>(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {
-      NODELET_FATAL("q_policy: %s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<PolicyRos> impl_;
 };
 
 }  // namespace yamabico_rl

@@ -2,7 +2,6 @@
 
 #include <visualization_msgs/MarkerArray.h>
 
-#include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <bitset>
@@ -10,6 +9,7 @@
 #include <limits>
 
 #include "yamabico_rl/ros/names.h"
+#include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
 #include "yamabico_rl/sonar/som_file.h"
 
@@ -189,18 +189,7 @@ void QuantizerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
 }
 
 /** @brief Nodelet version of the node (same parameters and topics). */
-class SonarQuantizerNodelet : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    try {
-      node_ = std::make_unique<QuantizerRos>(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {
-      NODELET_FATAL("sonar_quantizer: %s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<QuantizerRos> node_;
-};
+class SonarQuantizerNodelet : public WrapperNodelet<QuantizerRos> {};
 
 }  // namespace yamabico_rl
 

@@ -4,7 +4,6 @@
 #include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
-#include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -17,6 +16,7 @@
 #include "yamabico_rl/common/seeds.h"
 #include "yamabico_rl/ros/conversions.h"
 #include "yamabico_rl/ros/names.h"
+#include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
 
 namespace yamabico_rl {
@@ -357,18 +357,7 @@ void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
 // Nodelet: the same simulator inside a nodelet manager (camera images to the tracker without a copy;
 // launch/sim_nodelets.launch). max_episodes ends the whole manager, as it ends the node.
 
-class YamabicoSimNodelet : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    try {
-      impl_ = std::make_unique<SimRos>(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {
-      NODELET_FATAL("yamabico_sim: %s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<SimRos> impl_;
-};
+class YamabicoSimNodelet : public WrapperNodelet<SimRos> {};
 
 }  // namespace yamabico_rl
 

@@ -1,7 +1,6 @@
 #include "yamabico_rl/ros/tracker_ros.h"
 
 #include <cv_bridge/cv_bridge.h>
-#include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 
 #include "yamabico_rl/common/params.h"
 #include "yamabico_rl/ros/names.h"
+#include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
 #include "yamabico_rl/vision/debug_draw.h"
 
@@ -297,17 +297,7 @@ void TrackerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
 // ---------------------------------------------------------------------------------------------------------
 // Nodelet: the same wrapper inside a nodelet manager (zero-copy images from a camera nodelet).
 
-class TargetTrackerNodelet : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    try {
-      impl_ = std::make_unique<TrackerRos>(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {
-      NODELET_FATAL("target_tracker: %s", e.what());
-    }
-  }
-  std::unique_ptr<TrackerRos> impl_;
-};
+class TargetTrackerNodelet : public WrapperNodelet<TrackerRos> {};
 
 }  // namespace yamabico_rl
 
