@@ -55,10 +55,7 @@ BaseEmulator::BaseEmulator(const EmulatorConfig& config, const sim::SimConfig& s
   next_physics_ = next_odom_ = next_sonar_ = next_status_ = epoch_;
   last_host_frame_ = last_cmd_ = last_byte_ = epoch_;
   watchdog_ = cfg_.default_watchdog;
-  const sim::Scenario first = nextScenario();
-  world_->reset(first);
-  origin_ = first.robot;
-  if (cb_.on_episode_start) cb_.on_episode_start(episode_, first);
+  placeScenario(nextScenario());
 }
 
 BaseEmulator::~BaseEmulator() { pty_.close(); }
@@ -100,8 +97,17 @@ sim::Scenario BaseEmulator::nextScenario() {
   return s;
 }
 
+void BaseEmulator::startNextScenario() {
+  if (world_->outcome() == sim::Outcome::None) endEpisode(sim::Outcome::Reset);
+  placeScenario(nextScenario());  // drawn for the episode that now begins
+}
+
 void BaseEmulator::startScenario(const sim::Scenario& s) {
   if (world_->outcome() == sim::Outcome::None) endEpisode(sim::Outcome::Reset);
+  placeScenario(s);
+}
+
+void BaseEmulator::placeScenario(const sim::Scenario& s) {
   world_->reset(s);
   origin_ = s.robot;
   physics_in_period_ = 0;
@@ -297,12 +303,7 @@ void BaseEmulator::stepPhysics(Clock::time_point now) {
       bumper_ = res.touched_obstacle || res.touched_wall || res.touched_target;
       if (res.outcome != sim::Outcome::None) {
         endEpisode(res.outcome);
-        if (cfg_.auto_reset) {
-          const sim::Scenario s = nextScenario();
-          world_->reset(s);
-          origin_ = s.robot;
-          if (cb_.on_episode_start) cb_.on_episode_start(episode_, s);
-        }
+        if (cfg_.auto_reset) placeScenario(nextScenario());
       }
     }
   }

@@ -239,10 +239,12 @@ bool BaseEmulatorRos::onSetFaults(std_srvs::SetBool::Request& req, std_srvs::Set
 
 bool BaseEmulatorRos::onResetRandom(ResetRandom::Request& req, ResetRandom::Response& res) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const uint64_t seed = req.seed >= 0 ? static_cast<uint64_t>(req.seed) : static_cast<uint64_t>(sim_cfg_.seed) + 7919 * (emu_->episode() + 1);
-  const sim::Scenario s = sim::ScenarioGenerator(sim_cfg_, seed).next();
-  emu_->startScenario(s);
-  res.scenario = toMsg(s);
+  if (req.seed >= 0) {
+    emu_->startScenario(sim::ScenarioGenerator(sim_cfg_, static_cast<uint64_t>(req.seed)).next());
+  } else {
+    emu_->startNextScenario();  // as yamabico_sim's reset_random: the next episode's own scenario
+  }
+  res.scenario = toMsg(emu_->world().scenario());
   return true;
 }
 

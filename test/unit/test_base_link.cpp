@@ -15,6 +15,8 @@
 #include "yamabico_rl/base/emulator.h"
 #include "yamabico_rl/base/host_link.h"
 #include "yamabico_rl/common/params.h"
+#include "yamabico_rl/common/seeds.h"
+#include "yamabico_rl/sim/scenario.h"
 
 using namespace yamabico_rl;
 using namespace yamabico_rl::base;
@@ -262,4 +264,29 @@ TEST(HostLinkPort, MissingDeviceIsAnErrorNotACrash) {
   HostLink h2(c);
   h2.process(Clock::now());
   EXPECT_NE(h2.lastError().find("not a terminal"), std::string::npos) << h2.lastError();
+}
+
+// reset_random without a seed (BaseEmulator::startNextScenario) places episode e's own random
+// scenario, the one yamabico_sim and the trainer draw for episode e, and ends the running episode.
+TEST(BaseEmulatorScenarios, TheNextScenarioIsTheSimulatorsForThatEpisode) {
+  sim::SimConfig sc;
+  sc.seed = 42;
+  auto drawn = [&](uint64_t episode) {
+    return sim::ScenarioGenerator(sc, streamSeed(static_cast<uint64_t>(sc.seed), episode, kStreamScenario)).next();
+  };
+  auto same = [](const sim::Scenario& a, const sim::Scenario& b) {
+    return a.robot.x == b.robot.x && a.robot.y == b.robot.y && a.robot.theta == b.robot.theta &&
+           a.target_x == b.target_x && a.target_y == b.target_y;
+  };
+  BaseEmulator emu(EmulatorConfig{}, sc);
+  EXPECT_EQ(emu.episode(), 0u);
+  EXPECT_TRUE(same(emu.world().scenario(), drawn(0)));
+  emu.startNextScenario();
+  EXPECT_EQ(emu.episode(), 1u);
+  EXPECT_EQ(emu.stats().episodes, 1u);  // the first ended as a reset
+  EXPECT_TRUE(same(emu.world().scenario(), drawn(1)));
+  emu.startNextScenario();
+  EXPECT_EQ(emu.episode(), 2u);
+  EXPECT_TRUE(same(emu.world().scenario(), drawn(2)));
+  EXPECT_FALSE(same(drawn(1), drawn(2)));
 }

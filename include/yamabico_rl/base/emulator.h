@@ -142,6 +142,9 @@ class BaseEmulator {
   bool faultsEnabled() const { return cfg_.faults_enabled; }
   /** @brief Places @p s as a new episode (ends the running one as a reset). */
   void startScenario(const sim::Scenario& s);
+  /** @brief Ends the running episode as a reset and places the next one: the scenario file's next, or
+   * episode e's random scenario drawn from its own stream, as the simulator and the trainer draw it. */
+  void startNextScenario();
 
   sim::World& world() { return *world_; }
   const EmulatorConfig& config() const { return cfg_; }
@@ -164,6 +167,8 @@ class BaseEmulator {
   void stepPhysics(Clock::time_point now);
   void endEpisode(sim::Outcome outcome);
   sim::Scenario nextScenario();
+  /** @brief Resets the world to @p s as episode episode_ (the running one already ended). */
+  void placeScenario(const sim::Scenario& s);
   void sendError(ErrorCode code, const Frame& f);
   void sendPeriodic(Clock::time_point now);
   template <class M>
