@@ -147,6 +147,19 @@ std::string tempDir() {
   char name[] = "/tmp/yamabico_policy_XXXXXX";
   return mkdtemp(name);
 }
+std::string readText(const std::string& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+/** The PolicyError message of loading @p dir, "" when it loads. */
+std::string refusal(const std::string& dir, const PolicyExpectation& expect) {
+  try {
+    loadPolicy(dir, expect);
+  } catch (const PolicyError& e) {
+    return e.what();
+  }
+  return "";
+}
 sonar::KohonenMap smallMap() {
   sonar::KohonenMap m(4, 2, sonar::Topology::kRectangular, 7, 2.5);
   Eigen::MatrixXd w = Eigen::MatrixXd::Random(8, 7).cwiseAbs();
@@ -192,27 +205,15 @@ TEST(Policy, TheTableNamesItsConfigAndSummary) {
   EXPECT_FALSE(p.summary_matches);
 
   std::ofstream(dir + "/config.yaml") << "learning: {reverse_actions: true}\n";
-  try {
-    loadPolicy(dir, {11, 136});
-    ADD_FAILURE() << "accepted another save's config.yaml";
-  } catch (const PolicyError& e) {
-    EXPECT_NE(std::string(e.what()).find("is not the configuration"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("interrupted"), std::string::npos) << e.what();
-  }
+  std::string why = refusal(dir, {11, 136});
+  EXPECT_NE(why.find("is not the configuration"), std::string::npos) << "accepted another save's config: " << why;
+  EXPECT_NE(why.find("interrupted"), std::string::npos) << why;
   std::remove((dir + "/config.yaml").c_str());
-  try {
-    loadPolicy(dir, {11, 136});
-    ADD_FAILURE() << "accepted a table without the config it was saved with";
-  } catch (const PolicyError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot read"), std::string::npos) << e.what();
-  }
+  why = refusal(dir, {11, 136});
+  EXPECT_NE(why.find("cannot read"), std::string::npos) << "accepted a table without its config: " << why;
 
   // Version 1: the same table without the two hash lines.
-  std::string text;
-  {
-    std::ifstream f(dir + "/q_table.txt");
-    text.assign(std::istreambuf_iterator<char>(f), {});
-  }
+  std::string text = readText(dir + "/q_table.txt");
   ASSERT_EQ(text.rfind("yamabico_q_table 2\n", 0), 0u) << text.substr(0, 40);
   text.replace(0, 18, "yamabico_q_table 1");
   text.erase(text.find("config "), text.find("values\n") - text.find("config "));
@@ -249,24 +250,12 @@ TEST(Policy, MismatchedOrCorruptPoliciesAreRefused) {
   QTable q(11 * 136, 9);
   savePolicy(dir, q, smallMap(), 11, "", "");
   auto refused = [&](const std::string& what) {
-    try {
-      loadPolicy(dir, {11, 136});
-      ADD_FAILURE() << "accepted";
-    } catch (const PolicyError& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    const std::string why = refusal(dir, {11, 136});
+    EXPECT_NE(why.find(what), std::string::npos) << "expected '" << what << "', got: '" << why << "'";
   };
-  try {
-    loadPolicy(dir, {11, 224});
-    ADD_FAILURE() << "accepted a policy of another state space";
-  } catch (const PolicyError& e) {
-    EXPECT_NE(std::string(e.what()).find("136 sonar states"), std::string::npos) << e.what();
-  }
-  std::string text;
-  {
-    std::ifstream f(dir + "/q_table.txt");
-    text.assign(std::istreambuf_iterator<char>(f), {});
-  }
+  const std::string why = refusal(dir, {11, 224});
+  EXPECT_NE(why.find("136 sonar states"), std::string::npos) << "a policy of another state space: '" << why << "'";
+  const std::string text = readText(dir + "/q_table.txt");
   std::ofstream(dir + "/q_table.txt") << text.substr(0, text.size() / 2);
   refused("truncated");
   std::string bad = text;
