@@ -87,6 +87,8 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   if (!config_yaml.empty() && !(readFile(dir + "/config.yaml", current_config) && current_config == config_yaml)) {
     writeFileAtomically(dir + "/config.yaml", config_yaml);
   }
+  // Before the table too: q_table.txt appears last, so whoever waits for it finds the whole directory.
+  if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", summary_json);
 
   std::string text;
   text.reserve(static_cast<size_t>(q.states()) * 9 * 12 + 256);
@@ -108,9 +110,6 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   }
   text += "end\n";
   writeFileAtomically(dir + "/q_table.txt", text);  // the commit point
-  // After the commit, so that a save killed while writing the table leaves the previous table with its
-  // own summary; killed in the short moment after it, the summary is the previous one and dropped.
-  if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", summary_json);
   for (const std::string& name : listDir(dir)) {     // maps no table names any more
     if (name != map_name && name.rfind("som_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".map") {
       std::remove((dir + "/" + name).c_str());

@@ -7,10 +7,23 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "yamabico_rl/common/params.h"
 
 namespace yamabico_rl {
+
+/** @brief The parts of a nested parameter name: "camera/width" -> {"camera", "width"}. */
+inline std::vector<std::string> splitParamName(const std::string& name) {
+  std::vector<std::string> parts;
+  std::string::size_type start = 0;
+  while (true) {
+    const auto slash = name.find('/', start);
+    parts.push_back(name.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
+    if (slash == std::string::npos) return parts;
+    start = slash + 1;
+  }
+}
 
 /** @brief Visitor that assigns fields from a YAML map; keys absent from the file keep their defaults. */
 class YamlParamReader {
@@ -35,15 +48,10 @@ class YamlParamReader {
     // yaml-cpp's Node::operator= assigns content, not the handle: walk with reset() on const nodes.
     YAML::Node node;
     node.reset(root_);
-    std::string::size_type start = 0;
-    while (true) {
-      const auto slash = name.find('/', start);
-      const std::string part = name.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    for (const std::string& part : splitParamName(name)) {
       const YAML::Node& cur = node;
       if (!cur.IsMap() || !cur[part]) return YAML::Node(YAML::NodeType::Undefined);
       node.reset(cur[part]);
-      if (slash == std::string::npos) break;
-      start = slash + 1;
     }
     used_.insert(name);
     return node;
@@ -60,21 +68,15 @@ class YamlParamWriter {
   explicit YamlParamWriter(YAML::Node root) : root_(root) {}
   template <class T>
   void operator()(const std::string& name, const T& value, double, double, const char*) {
+    const std::vector<std::string> parts = splitParamName(name);
     YAML::Node node;
     node.reset(root_);
-    std::string::size_type start = 0;
-    while (true) {
-      const auto slash = name.find('/', start);
-      const std::string part = name.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
-      if (slash == std::string::npos) {
-        node[part] = value;
-        return;
-      }
-      if (!node[part]) node[part] = YAML::Node(YAML::NodeType::Map);
-      YAML::Node child = node[part];
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node child = node[parts[i]];
       node.reset(child);
-      start = slash + 1;
     }
+    node[parts.back()] = value;
   }
 
  private:

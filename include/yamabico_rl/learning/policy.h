@@ -20,8 +20,9 @@
  *   <vision_states * sonar_states lines of 9 numbers, row s = v * sonar_states + sonar, %.17g>
  *   end
  * @endcode
- * Saving removes the temporaries of earlier killed saves, writes the map and the config (only when it
- * changed), each atomically, then q_table.txt, atomically: it is the commit point; then the summary.
+ * Saving removes the temporaries of earlier killed saves, writes the map, the config (only when it
+ * changed) and the summary, each atomically, then q_table.txt, atomically: it is the commit point, and
+ * the last file to appear (a reader that waits for it finds the whole directory).
  * A save killed at any moment leaves the previous table loadable with its own map (content-addressed)
  * or the new one, never a mixture. config.yaml and summary.json have fixed names, so a save killed
  * between one of them and the table can leave a table with another save's file: the table's hashes
