@@ -59,6 +59,9 @@ static const char* kUsage =
     "  by_kind: the rates per kind of scenario: clear (the obstacle not between robot and target),\n"
     "  between_visible (between, part of the target in line of sight from the start), between_hidden.\n"
     "  between_by_shape: the same rates of the scenarios with the obstacle between, per obstacle shape.\n"
+    "  --seed S (default 1): scenario i's random numbers (Boltzmann sampling, and the greedy choice\n"
+    "  among equal Q values, as in an unvisited state) come from (S, i): the same file and seed give the\n"
+    "  same outcomes, but a scenario taken out of its file can end differently.\n"
     "  --verbose: one JSON line per scenario; --trace: every decision on stderr.\n";
 
 int main(int argc, char** argv) {
