@@ -35,18 +35,65 @@ std::vector<std::string> listDir(const std::string& dir) {
   return names;
 }
 
-/** True for a temporary file that writeFileAtomically() leaves when killed while writing one of a
- * policy directory's own files: "<name>.tmp.XXXXXX". */
+/** True for a temporary file that a write killed in a policy directory leaves: "<file>.tmp.XXXXXX" of
+ * one of its own files (writeFileAtomically), or yamabico_plot's "learning_curve.png.tmp.png". */
 bool isPolicyTemporary(const std::string& name) {
+  if (name == "learning_curve.png.tmp.png") return true;
   const auto at = name.find(".tmp.");
   if (at == std::string::npos || name.size() != at + 5 + 6) return false;
   const std::string base = name.substr(0, at);
-  static const char* const kOwn[] = {"q_table.txt", "config.yaml", "summary.json", "learning_curve.csv",
-                                     "learning_curve.png"};
+  static const char* const kOwn[] = {"q_table.txt", kConfigFile, kPreviousConfigFile, "summary.json",
+                                     "learning_curve.csv"};
   for (const char* own : kOwn) {
     if (base == own) return true;
   }
   return base.rfind("som_", 0) == 0 && base.size() > 8 && base.substr(base.size() - 4) == ".map";
+}
+
+/** The config the table of @p dir was saved with (see policy.h): version 2 names its hash, found in
+ * config.yaml or in config.prev.yaml; version 1 takes config.prev.yaml when there, else config.yaml.
+ * False, with the reason in @p why, when a version-2 table's config is in neither. */
+bool findTableConfig(const std::string& dir, int version, const std::string& config_hash, std::string& out,
+                     std::string& why) {
+  const std::string cpath = dir + "/" + kConfigFile, ppath = dir + "/" + kPreviousConfigFile;
+  out.clear();
+  std::string current, previous;
+  const bool have_current = readFile(cpath, current), have_previous = readFile(ppath, previous);
+  if (version < 2) {
+    out = have_previous ? previous : current;
+    return true;
+  }
+  if (config_hash == "none") return true;  // saved without one: a config.yaml there belongs to no table
+  if (have_current && contentHash(current) == config_hash) {
+    out = current;
+  } else if (have_previous && contentHash(previous) == config_hash) {
+    out = previous;  // a save that changed the config was killed before its table
+  } else if (!have_current) {
+    why = "cannot read " + cpath + ", the configuration " + dir + "/q_table.txt was trained under";
+    return false;
+  } else {
+    why = cpath + " is not the configuration " + dir + "/q_table.txt was saved with (its hash is " +
+          contentHash(current) + ", the table names " + config_hash +
+          "): it was edited or replaced; restore it, or save the policy again";
+    return false;
+  }
+  return true;
+}
+
+/** The config the committed table of @p dir was saved with; false when there is no readable table. */
+bool committedConfig(const std::string& dir, std::string& out) {
+  std::string text, magic, key, value, hash;
+  if (!readFile(dir + "/q_table.txt", text)) return false;
+  std::istringstream in(text);
+  int version = 0;
+  if (!(in >> magic >> version) || magic != "yamabico_q_table") return false;
+  while (in >> key && key != "values") {
+    if (!(in >> value)) return false;
+    if (key == "config") hash = value;
+  }
+  if (key != "values" || (version >= 2 && hash.empty())) return false;
+  std::string why;
+  return findTableConfig(dir, version, hash, out, why);
 }
 
 }  // namespace
@@ -81,13 +128,19 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   const std::string map_name = "som_" + contentHash(map_text) + ".map";
   removeStaleTemporaries(dir);
   writeFileAtomically(dir + "/" + map_name, map_text);
-  // The config rarely changes between saves into one directory (the policy node saves the same one
-  // periodically): written only when it does, so that such saves have no window for a mismatch.
-  std::string current_config;
-  if (!config_yaml.empty() && !(readFile(dir + "/config.yaml", current_config) && current_config == config_yaml)) {
-    writeFileAtomically(dir + "/config.yaml", config_yaml);
+  // config.yaml has a fixed name, so a new one cannot appear together with the table. While the config
+  // changes, the committed table's own config is kept as config.prev.yaml until the new table is
+  // committed: a save killed in between leaves the previous table with its config there (the table
+  // names its hash). An unchanged config (the policy node's periodic saves) is not written again.
+  std::string current_config, committed;
+  if (!config_yaml.empty() && !(readFile(dir + "/" + kConfigFile, current_config) && current_config == config_yaml)) {
+    std::string previous;
+    if (committedConfig(dir, committed) && !committed.empty() && committed != config_yaml &&
+        !(readFile(dir + "/" + kPreviousConfigFile, previous) && previous == committed)) {
+      writeFileAtomically(dir + "/" + kPreviousConfigFile, committed);
+    }
+    writeFileAtomically(dir + "/" + kConfigFile, config_yaml);
   }
-  // Before the table too: q_table.txt appears last, so whoever waits for it finds the whole directory.
   if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", summary_json);
 
   std::string text;
@@ -98,7 +151,6 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   text += "actions " + std::to_string(q.actions()) + "\n";
   text += "map " + map_name + "\n";
   text += "config " + (config_yaml.empty() ? std::string("none") : contentHash(config_yaml)) + "\n";
-  text += "summary " + (summary_json.empty() ? std::string("none") : contentHash(summary_json)) + "\n";
   text += "values\n";
   char buf[32];
   for (int s = 0; s < q.states(); ++s) {
@@ -110,6 +162,7 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   }
   text += "end\n";
   writeFileAtomically(dir + "/q_table.txt", text);  // the commit point
+  std::remove((dir + "/" + kPreviousConfigFile).c_str());  // the table names the new config now
   for (const std::string& name : listDir(dir)) {     // maps no table names any more
     if (name != map_name && name.rfind("som_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".map") {
       std::remove((dir + "/" + name).c_str());
@@ -135,11 +188,8 @@ Policy loadPolicy(const std::string& dir, const PolicyExpectation& expect) {
   if (!(in >> key >> sonar_states) || key != "sonar_states") throw fail("expected 'sonar_states N'");
   if (!(in >> key >> actions) || key != "actions") throw fail("expected 'actions N'");
   if (!(in >> key >> map_name) || key != "map") throw fail("expected 'map FILE'");
-  std::string config_hash, summary_hash;  // version 2: the hashes of the config and summary saved with it
-  if (version >= 2) {
-    if (!(in >> key >> config_hash) || key != "config") throw fail("expected 'config HASH'");
-    if (!(in >> key >> summary_hash) || key != "summary") throw fail("expected 'summary HASH'");
-  }
+  std::string config_hash;  // version 2: the hash of the config saved with it
+  if (version >= 2 && (!(in >> key >> config_hash) || key != "config")) throw fail("expected 'config HASH'");
   if (!(in >> key) || key != "values") throw fail("expected 'values'");
   if (vision < 1 || sonar_states < 129 || actions != kNumActions || vision > 1000 || sonar_states > 1000000) {
     throw fail("implausible dimensions " + std::to_string(vision) + " x " + std::to_string(sonar_states) + " x " + std::to_string(actions));
@@ -178,24 +228,9 @@ Policy loadPolicy(const std::string& dir, const PolicyExpectation& expect) {
     throw PolicyError(mpath + ": a " + std::to_string(p.map.nodeCount()) + "-node map does not give the table's " +
                       std::to_string(sonar_states) + " sonar states");
   }
-  const std::string cpath = dir + "/config.yaml";
-  const bool have_config = readFile(cpath, p.config_yaml);
-  if (version >= 2) {
-    if (config_hash == "none") {
-      p.config_yaml.clear();  // saved without one: whatever config.yaml is there belongs to no table
-    } else if (!have_config) {
-      throw PolicyError("cannot read " + cpath + ", the configuration " + qpath + " was trained under");
-    } else if (contentHash(p.config_yaml) != config_hash) {
-      throw PolicyError(cpath + " is not the configuration " + qpath + " was saved with (its hash is " +
-                        contentHash(p.config_yaml) + ", the table names " + config_hash +
-                        "): a save into this directory was interrupted between the two files, or one was "
-                        "edited; save the policy again or restore the pair");
-    }
-  }
-  if (readFile(dir + "/summary.json", p.summary_json) && version >= 2 && contentHash(p.summary_json) != summary_hash) {
-    p.summary_json.clear();  // another save's summary: not this table's
-    p.summary_matches = false;
-  }
+  std::string why;
+  if (!findTableConfig(dir, version, config_hash, p.config_yaml, why)) throw PolicyError(why);
+  readFile(dir + "/summary.json", p.summary_json);
   return p;
 }
 

@@ -73,7 +73,6 @@ int main(int argc, char** argv) {
                            {"seed", setup.train.seed},
                            {"workers", setup.train.workers},
                            {"batch", setup.train.batchSize()}};
-    learning::savePolicy(out, r.q, r.map, vision::kNumVisionStates, learning::trainSetupToYaml(setup), summary.dump(2) + "\n");
     std::ostringstream csv;
     csv << "episode,full_task,start_distance,outcome,steps,decisions,temperature,window_success,wall_s\n";
     for (const auto& p : r.curve) {
@@ -88,6 +87,8 @@ int main(int argc, char** argv) {
       const std::string cmd = "'" + plot + "' '" + out + "/learning_curve.csv' --out '" + out + "/learning_curve.png' >/dev/null";
       if (std::system(cmd.c_str()) != 0) std::cerr << "train: could not draw learning_curve.png\n";
     }
+    // The table last: whoever waits for q_table.txt finds the whole directory.
+    learning::savePolicy(out, r.q, r.map, vision::kNumVisionStates, learning::trainSetupToYaml(setup), summary.dump(2) + "\n");
     nlohmann::json last{{"episodes", s.episodes}, {"steps", s.steps}, {"wall_s", s.wall_s},
                         {"success_rate", s.success_rate}, {"best_success_rate", s.best_success_rate},
                         {"steps_per_s", s.steps_per_s}, {"reached_target", s.reached}, {"policy", out}};

@@ -13,6 +13,7 @@ import tempfile
 import unittest
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "yamabico_analyze")
+SHIPPED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config", "policies", "default")
 VISION = 11
 FAR = 4
 NEAR = 128
@@ -73,7 +74,7 @@ def write_policy(d, q, map_hash_ok=True, truncate=False, config=None, config_has
         with open(os.path.join(d, "config.yaml"), "wb") as f:
             f.write(config.encode())
         chash = fnv1a64(config.encode()) if config_hash_ok else "0" * 16
-        header = header.replace("yamabico_q_table 1", "yamabico_q_table 2") + "config %s\nsummary none\n" % chash
+        header = header.replace("yamabico_q_table 1", "yamabico_q_table 2") + "config %s\n" % chash
     with open(os.path.join(d, "q_table.txt"), "w") as f:
         f.write("%svalues\n%s\nend\n" % (header, "\n".join(rows)))
 
@@ -210,6 +211,29 @@ class TestRefused(unittest.TestCase):
         d = os.path.join(self.tmp.name, "v2")
         write_policy(d, pattern(), config="learning:\n  reverse_actions: true\n")
         p = run(d, os.path.join(self.tmp.name, "plots"))
+        self.assertEqual(p.returncode, 0, p.stderr)
+
+    def test_version_2_masks_with_the_tables_config(self):
+        # config.yaml is the next save's (reverse actions allowed); config.prev.yaml is the table's (not):
+        # left_medium's St/Bw (a backward action) is then never the greedy action.
+        d = os.path.join(self.tmp.name, "v2prev")
+        own = "learning:\n  reverse_actions: false\n"
+        write_policy(d, pattern(), config=own)
+        with open(os.path.join(d, "config.prev.yaml"), "w") as f:
+            f.write(own)
+        with open(os.path.join(d, "config.yaml"), "w") as f:
+            f.write("learning:\n  reverse_actions: true\n")
+        out = os.path.join(self.tmp.name, "plots_prev")
+        p = run(d, out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        result = json.loads(p.stdout.strip().splitlines()[-1])
+        far = result["per_vision"][1]["far"]
+        self.assertEqual(far["counts"][ST_BW], 0, far)
+        self.assertEqual(far["counts"][ST_FW], 2, far)
+
+    def test_the_shipped_policy(self):
+        # written by the C++ trainer: its config hash agrees with this tool's
+        p = run(SHIPPED, os.path.join(self.tmp.name, "plots_shipped"))
         self.assertEqual(p.returncode, 0, p.stderr)
 
     def test_version_2_with_another_saves_config(self):

@@ -4,10 +4,10 @@
 // seeded fraction of a save's duration into the next). After every kill both load, and each gives
 // exactly A or B (the table with its own map, never a mixture, never a corrupt file);
 // the temporary files the killed saves leave behind do not disturb a later load, and the next save
-// removes them. config.yaml and summary.json have fixed names and are written before the table, so a
-// kill between them and the table leaves the previous table with the next save's config: the policy
-// is then refused with a message that says so (never loaded with the other config), and a summary
-// that is not the table's is dropped.
+// removes them. config.yaml has a fixed name and is written before the table; the table names its
+// hash, and a save that changes it keeps the previous one (config.prev.yaml) until its table is
+// committed: every load comes with its table's own config. summary.json is not checked (the test
+// prints how often it is the other save's).
 // Also: corrupt policy and map files are refused with a message naming the file.
 #include <gtest/gtest.h>
 
@@ -100,8 +100,7 @@ void writeRaw(const std::string& path, const std::string& bytes) {
 }  // namespace
 
 // The parameter: A and B share one config (as the policy node's periodic saves do: the config is then
-// written once, and no kill can leave a mismatch), or each has its own (a retraining into the same
-// directory: a kill between the config and the table leaves a policy that is refused, saying why).
+// written once), or each has its own (a retraining into the same directory: every save changes it).
 class AtomicKillSave : public ::testing::TestWithParam<bool> {};
 
 TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
@@ -127,7 +126,7 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
   std::mt19937 rng(kSeed);
   std::uniform_int_distribution<int> whole(0, 2);
   std::uniform_real_distribution<double> fraction(0.0, 1.0);
-  int seen_a = 0, seen_b = 0, refused = 0, summaries_dropped = 0, max_tmp = 0;
+  int seen_a = 0, seen_b = 0, kept_previous_config = 0, other_summary = 0, max_tmp = 0;
   long long completed = 0, waited = 0;
   for (int k = 0; k < kKills; ++k) {
     const int n = whole(rng);
@@ -172,30 +171,21 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     while (read(fds[0], &c, 1) == 1) completed += c == 's';
     close(fds[0]);
 
-    // Both load, and each is exactly A or B; or the policy is refused because its config is the other's.
+    // Both load, and each is exactly A or B, with its own map and its own config.
     learning::Policy p;
-    bool loaded = false;
     try {
       p = learning::loadPolicy(tmp.path + "/policy", {kVision, 96 + 128});
-      loaded = true;
-    } catch (const learning::PolicyError& e) {
-      const std::string what = e.what();
-      ASSERT_NE(what.find("is not the configuration"), std::string::npos) << "kill " << k << ": " << what;
-      ++refused;
     } catch (const std::exception& e) {
       FAIL() << "kill " << k << ": the policy does not load: " << e.what();
     }
-    if (loaded) {
-      const bool is_a = p.q == a.q, is_b = p.q == b.q;
-      ASSERT_TRUE(is_a || is_b) << "kill " << k << ": the table is neither A nor B";
-      const Content& own = is_a ? a : b;
-      ASSERT_TRUE(p.map == own.map) << "kill " << k << ": the table came with the other content's map";
-      ASSERT_EQ(p.config_yaml, own.config) << "kill " << k << ": the table came with the other content's config";
-      ASSERT_TRUE(p.summary_json == own.summary || (p.summary_json.empty() && !p.summary_matches))
-          << "kill " << k << ": the table came with the other content's summary";
-      summaries_dropped += !p.summary_matches;
-      (is_a ? seen_a : seen_b)++;
-    }
+    const bool is_a = p.q == a.q, is_b = p.q == b.q;
+    ASSERT_TRUE(is_a || is_b) << "kill " << k << ": the table is neither A nor B";
+    const Content& own = is_a ? a : b;
+    ASSERT_TRUE(p.map == own.map) << "kill " << k << ": the table came with the other content's map";
+    ASSERT_EQ(p.config_yaml, own.config) << "kill " << k << ": the table came with the other content's config";
+    kept_previous_config += readAll(tmp.path + "/policy/config.yaml") != own.config;
+    other_summary += p.summary_json != own.summary;
+    (is_a ? seen_a : seen_b)++;
     sonar::KohonenMap m{1, 1, sonar::Topology::kRectangular, 7, 2.5};
     try {
       m = sonar::loadSomMap(tmp.path + "/map.som");
@@ -205,16 +195,16 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     ASSERT_TRUE(m == a.map || m == b.map) << "kill " << k << ": the map file is neither A's nor B's";
     max_tmp = std::max(max_tmp, countTemporaries(tmp.path));
   }
-  std::printf("%s: %d kills: policy A %d times, B %d times, refused (the other save's config.yaml) %d times; "
-              "%lld saves completed; the other save's summary dropped %d times; up to %d leftover temporary "
-              "files\n",
-              same_config ? "one config" : "two configs", kKills, seen_a, seen_b, refused, completed, summaries_dropped, max_tmp);
+  std::printf("%s: %d kills: policy A %d times, B %d times (its config from config.prev.yaml %d times); %lld "
+              "saves completed; summary.json the other save's %d times; up to %d leftover temporary files\n",
+              same_config ? "one config" : "two configs", kKills, seen_a, seen_b, kept_previous_config, completed,
+              other_summary, max_tmp);
   // The kills fell across the alternation (else the test would not test anything).
   EXPECT_GE(completed, waited);
   EXPECT_GT(waited, 0);
   EXPECT_GT(seen_a, 0);
   EXPECT_GT(seen_b, 0);
-  if (same_config) EXPECT_EQ(refused, 0) << "with one config every kill leaves a loadable policy";
+  if (same_config) EXPECT_EQ(kept_previous_config, 0) << "one config is never rewritten";
 
   // The leftovers do not disturb a later save and load.
   saveBoth(tmp.path, b);

@@ -186,48 +186,61 @@ TEST(Policy, SaveLoadRoundTripsExactly) {
   EXPECT_NO_THROW(loadPolicy(dir));
 }
 
-// The table names the hashes of the config.yaml and summary.json saved with it: another save's config
-// (a save interrupted between the files) is refused, another save's summary dropped; a version-1 table
-// (no hashes) loads with whatever config.yaml is there.
-TEST(Policy, TheTableNamesItsConfigAndSummary) {
+// The table names the hash of the config.yaml saved with it. While a save changes the config, the
+// previous one is kept as config.prev.yaml until its table is committed, so a save killed in between
+// leaves the previous table loadable with its own config; a config.yaml edited or replaced otherwise
+// is refused. A version-1 table (no hash) loads with config.prev.yaml when one is there, else with
+// config.yaml. The table's bytes depend on the values, the map and the config only.
+TEST(Policy, TheTableNamesItsConfig) {
   const std::string dir = tempDir();
+  const std::string a = "learning: {reverse_actions: false}\n", b = "learning: {reverse_actions: true}\n";
   QTable q(11 * 136, 9);
   q.set(5, 2, 0.25);
-  savePolicy(dir, q, smallMap(), 11, "learning: {reverse_actions: false}\n", "{\"episodes\": 1}\n");
+  const sonar::KohonenMap map = smallMap();
+  savePolicy(dir, q, map, 11, a, "{\"wall_s\": 1.5}\n");
+  const std::string table = readText(dir + "/q_table.txt");
+  savePolicy(dir, q, map, 11, a, "{\"wall_s\": 2.5}\n");  // another run's timings: the same table
+  EXPECT_EQ(readText(dir + "/q_table.txt"), table);
   Policy p = loadPolicy(dir, {11, 136});
-  EXPECT_EQ(p.summary_json, "{\"episodes\": 1}\n");
-  EXPECT_TRUE(p.summary_matches);
+  EXPECT_EQ(p.config_yaml, a);
+  EXPECT_EQ(p.summary_json, "{\"wall_s\": 2.5}\n");
+  EXPECT_FALSE(std::ifstream(dir + "/config.prev.yaml").good()) << "kept after its table was committed";
 
-  std::ofstream(dir + "/summary.json") << "{\"episodes\": 2}\n";  // the next save's, its table not written
+  // A save of config b killed after its config.yaml, before its table: the previous pair loads.
+  std::ofstream(dir + "/config.prev.yaml") << a;
+  std::ofstream(dir + "/config.yaml") << b;
   p = loadPolicy(dir, {11, 136});
   EXPECT_TRUE(p.q == q);
-  EXPECT_EQ(p.summary_json, "");
-  EXPECT_FALSE(p.summary_matches);
-
-  std::ofstream(dir + "/config.yaml") << "learning: {reverse_actions: true}\n";
+  EXPECT_EQ(p.config_yaml, a);
+  // Without the previous config (edited, replaced), the table is refused.
+  std::remove((dir + "/config.prev.yaml").c_str());
   std::string why = refusal(dir, {11, 136});
-  EXPECT_NE(why.find("is not the configuration"), std::string::npos) << "accepted another save's config: " << why;
-  EXPECT_NE(why.find("interrupted"), std::string::npos) << why;
+  EXPECT_NE(why.find("is not the configuration"), std::string::npos) << "accepted another config: " << why;
   std::remove((dir + "/config.yaml").c_str());
   why = refusal(dir, {11, 136});
   EXPECT_NE(why.find("cannot read"), std::string::npos) << "accepted a table without its config: " << why;
 
-  // Version 1: the same table without the two hash lines.
+  // The save of b completes: the table names b, and config.prev.yaml is gone.
+  savePolicy(dir, q, map, 11, a, "");
+  savePolicy(dir, q, map, 11, b, "");
+  EXPECT_EQ(loadPolicy(dir, {11, 136}).config_yaml, b);
+  EXPECT_FALSE(std::ifstream(dir + "/config.prev.yaml").good());
+
+  // Version 1: the same table without the hash line.
   std::string text = readText(dir + "/q_table.txt");
   ASSERT_EQ(text.rfind("yamabico_q_table 2\n", 0), 0u) << text.substr(0, 40);
   text.replace(0, 18, "yamabico_q_table 1");
   text.erase(text.find("config "), text.find("values\n") - text.find("config "));
   std::ofstream(dir + "/q_table.txt") << text;
-  std::ofstream(dir + "/config.yaml") << "learning: {reverse_actions: true}\n";
   p = loadPolicy(dir, {11, 136});
   EXPECT_TRUE(p.q == q);
-  EXPECT_EQ(p.config_yaml, "learning: {reverse_actions: true}\n");
-  EXPECT_EQ(p.summary_json, "{\"episodes\": 2}\n");
+  EXPECT_EQ(p.config_yaml, b);
+  std::ofstream(dir + "/config.prev.yaml") << a;  // a version-2 save over it, killed before its table
+  EXPECT_EQ(loadPolicy(dir, {11, 136}).config_yaml, a);
 
   // Saved without a config: a config.yaml left there belongs to no table and is not read.
-  savePolicy(dir, q, smallMap(), 11, "", "");
-  p = loadPolicy(dir, {11, 136});
-  EXPECT_EQ(p.config_yaml, "");
+  savePolicy(dir, q, map, 11, "", "");
+  EXPECT_EQ(loadPolicy(dir, {11, 136}).config_yaml, "");
 }
 
 // What killed saves leave ("<file>.tmp.XXXXXX" of the policy's own files) is removed by the next save;
@@ -235,7 +248,8 @@ TEST(Policy, TheTableNamesItsConfigAndSummary) {
 TEST(Policy, ASaveRemovesTheTemporariesOfKilledSaves) {
   const std::string dir = tempDir();
   const char* const leftovers[] = {"q_table.txt.tmp.a1B2c3", "config.yaml.tmp.XXXXXX", "summary.json.tmp.000000",
-                                   "som_0123456789abcdef.map.tmp.zzzzzz", "learning_curve.csv.tmp.Ab12Cd"};
+                                   "som_0123456789abcdef.map.tmp.zzzzzz", "learning_curve.csv.tmp.Ab12Cd",
+                                   "config.prev.yaml.tmp.q1w2e3", "learning_curve.png.tmp.png"};
   const char* const kept[] = {"notes.txt", "q_table.txt.tmp.toolong", "mine.yaml.tmp.abcdef", "q_table.txt.bak"};
   for (const char* n : leftovers) std::ofstream(dir + "/" + n) << "x";
   for (const char* n : kept) std::ofstream(dir + "/" + n) << "x";

@@ -15,23 +15,23 @@
  *   actions 9
  *   map som_0123456789abcdef.map
  *   config 0123456789abcdef      (contentHash of the config.yaml saved with it, or none)
- *   summary 0123456789abcdef     (contentHash of the summary.json saved with it, or none)
  *   values
  *   <vision_states * sonar_states lines of 9 numbers, row s = v * sonar_states + sonar, %.17g>
  *   end
  * @endcode
  * Saving removes the temporaries of earlier killed saves, writes the map, the config (only when it
- * changed) and the summary, each atomically, then q_table.txt, atomically: it is the commit point, and
- * the last file to appear (a reader that waits for it finds the whole directory).
- * A save killed at any moment leaves the previous table loadable with its own map (content-addressed)
- * or the new one, never a mixture. config.yaml and summary.json have fixed names, so a save killed
- * between one of them and the table can leave a table with another save's file: the table's hashes
- * tell. A config that is not the table's is refused (it decides the actions and the simulator the
- * table is read with); a summary that is not the table's is dropped (Policy::summary_matches false).
- * Saves with an unchanged config (the policy node's periodic ones) can therefore never be refused. Version 1
- * tables (no hashes) still load, their config.yaml taken as it is. Loading checks the header, the
- * dimensions against the map, the map's hash, the config's hash, and that every value is finite;
- * anything else is refused with a message naming the file and what is wrong.
+ * changed, keeping the committed table's own config as config.prev.yaml) and the summary, each atomically, then
+ * q_table.txt, atomically: it is the commit point, and the last file savePolicy writes. A save killed
+ * at any moment leaves the previous table loadable with its own map (content-addressed) and its own
+ * config (the table names its hash; config.yaml or, when the kill came between the two, config.prev.yaml)
+ * or the new one, never a mixture. A config.yaml that is neither is refused (it was edited or replaced:
+ * it decides the actions and the simulator the table is read with). summary.json is informational and
+ * not checked: a killed save can leave the next save's summary with the previous table. Version 1
+ * tables (no hash) still load, with config.prev.yaml when a save over them was killed, else with
+ * config.yaml. Loading checks the header, the
+ * dimensions against the map, the map's and the config's hash, and that every value is finite;
+ * anything else is refused with a message naming the file and what is wrong. The table depends only
+ * on the values, the map and the config: the same seed writes the same bytes.
  */
 #include <stdexcept>
 #include <string>
@@ -54,9 +54,12 @@ struct Policy {
   QTable q{1, 1};
   sonar::KohonenMap map{1, 1, sonar::Topology::kRectangular, 7, 1.0};
   std::string config_yaml;   //!< the text of config.yaml ("" when absent)
-  std::string summary_json;  //!< the text of summary.json ("" when absent or another save's)
-  bool summary_matches = true;  //!< false: summary.json was written by another save than q_table.txt's
+  std::string summary_json;  //!< the text of summary.json ("" when absent)
 };
+
+constexpr const char* kConfigFile = "config.yaml";
+/** @brief The committed table's config, kept while a save that changes config.yaml has not committed its table. */
+constexpr const char* kPreviousConfigFile = "config.prev.yaml";
 
 /** @brief What a loader requires; 0 accepts anything. */
 struct PolicyExpectation {
