@@ -209,7 +209,7 @@ class TestRefused(unittest.TestCase):
 
     def test_version_2_with_its_config(self):
         d = os.path.join(self.tmp.name, "v2")
-        write_policy(d, pattern(), config="learning:\n  reverse_actions: true\n")
+        write_policy(d, pattern(), config="train:\n  learning:\n    reverse_actions: true\n")
         p = run(d, os.path.join(self.tmp.name, "plots"))
         self.assertEqual(p.returncode, 0, p.stderr)
 
@@ -217,12 +217,12 @@ class TestRefused(unittest.TestCase):
         # config.yaml is the next save's (reverse actions allowed); config.prev.yaml is the table's (not):
         # left_medium's St/Bw (a backward action) is then never the greedy action.
         d = os.path.join(self.tmp.name, "v2prev")
-        own = "learning:\n  reverse_actions: false\n"
+        own = "train:\n  learning:\n    reverse_actions: false\n"
         write_policy(d, pattern(), config=own)
         with open(os.path.join(d, "config.prev.yaml"), "w") as f:
             f.write(own)
         with open(os.path.join(d, "config.yaml"), "w") as f:
-            f.write("learning:\n  reverse_actions: true\n")
+            f.write("train:\n  learning:\n    reverse_actions: true\n")
         out = os.path.join(self.tmp.name, "plots_prev")
         p = run(d, out)
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -238,7 +238,7 @@ class TestRefused(unittest.TestCase):
 
     def test_version_2_with_another_saves_config(self):
         d = os.path.join(self.tmp.name, "v2bad")
-        write_policy(d, pattern(), config="learning:\n  reverse_actions: true\n", config_hash_ok=False)
+        write_policy(d, pattern(), config="train:\n  learning:\n    reverse_actions: true\n", config_hash_ok=False)
         self.refused(d, "is not the configuration")
 
     def test_not_a_table(self):
