@@ -50,6 +50,31 @@ bool isPolicyTemporary(const std::string& name) {
   return base.rfind("som_", 0) == 0 && base.size() > 8 && base.substr(base.size() - 4) == ".map";
 }
 
+/** q_table.txt's header, up to and including "values". */
+struct TableHeader {
+  int version = 0, vision = 0, sonar_states = 0, actions = 0;
+  std::string map_name;
+  std::string config_hash;  //!< version 2: the hash of the config saved with it
+};
+
+/** Reads the header from @p in; throws PolicyError("<qpath>: what is wrong"). */
+TableHeader readTableHeader(std::istream& in, const std::string& qpath) {
+  auto fail = [&](const std::string& what) -> PolicyError { return PolicyError(qpath + ": " + what); };
+  TableHeader h;
+  std::string magic, key;
+  if (!(in >> magic >> h.version) || magic != "yamabico_q_table") throw fail("not a yamabico Q table");
+  if (h.version != 1 && h.version != kPolicyVersion) {
+    throw fail("version " + std::to_string(h.version) + " (this build reads 1 and " + std::to_string(kPolicyVersion) + ")");
+  }
+  if (!(in >> key >> h.vision) || key != "vision_states") throw fail("expected 'vision_states N'");
+  if (!(in >> key >> h.sonar_states) || key != "sonar_states") throw fail("expected 'sonar_states N'");
+  if (!(in >> key >> h.actions) || key != "actions") throw fail("expected 'actions N'");
+  if (!(in >> key >> h.map_name) || key != "map") throw fail("expected 'map FILE'");
+  if (h.version >= 2 && (!(in >> key >> h.config_hash) || key != "config")) throw fail("expected 'config HASH'");
+  if (!(in >> key) || key != "values") throw fail("expected 'values'");
+  return h;
+}
+
 /** The config the table of @p dir was saved with (see policy.h): version 2 names its hash, found in
  * config.yaml or in config.prev.yaml; version 1 takes config.prev.yaml when there, else config.yaml.
  * False, with the reason in @p why, when a version-2 table's config is in neither. */
@@ -82,18 +107,16 @@ bool findTableConfig(const std::string& dir, int version, const std::string& con
 
 /** The config the committed table of @p dir was saved with; false when there is no readable table. */
 bool committedConfig(const std::string& dir, std::string& out) {
-  std::string text, magic, key, value, hash;
+  std::string text, why;
   if (!readFile(dir + "/q_table.txt", text)) return false;
   std::istringstream in(text);
-  int version = 0;
-  if (!(in >> magic >> version) || magic != "yamabico_q_table") return false;
-  while (in >> key && key != "values") {
-    if (!(in >> value)) return false;
-    if (key == "config") hash = value;
+  TableHeader h;
+  try {
+    h = readTableHeader(in, dir + "/q_table.txt");
+  } catch (const PolicyError&) {
+    return false;  // no readable table: nothing to keep
   }
-  if (key != "values" || (version >= 2 && hash.empty())) return false;
-  std::string why;
-  return findTableConfig(dir, version, hash, out, why);
+  return findTableConfig(dir, h.version, h.config_hash, out, why);
 }
 
 }  // namespace
@@ -178,19 +201,11 @@ Policy loadPolicy(const std::string& dir, const PolicyExpectation& expect) {
   }
   std::istringstream in(text);
   auto fail = [&](const std::string& what) -> PolicyError { return PolicyError(qpath + ": " + what); };
-  std::string magic, key, map_name;
-  int version = 0, vision = 0, sonar_states = 0, actions = 0;
-  if (!(in >> magic >> version) || magic != "yamabico_q_table") throw fail("not a yamabico Q table");
-  if (version != 1 && version != kPolicyVersion) {
-    throw fail("version " + std::to_string(version) + " (this build reads 1 and " + std::to_string(kPolicyVersion) + ")");
-  }
-  if (!(in >> key >> vision) || key != "vision_states") throw fail("expected 'vision_states N'");
-  if (!(in >> key >> sonar_states) || key != "sonar_states") throw fail("expected 'sonar_states N'");
-  if (!(in >> key >> actions) || key != "actions") throw fail("expected 'actions N'");
-  if (!(in >> key >> map_name) || key != "map") throw fail("expected 'map FILE'");
-  std::string config_hash;  // version 2: the hash of the config saved with it
-  if (version >= 2 && (!(in >> key >> config_hash) || key != "config")) throw fail("expected 'config HASH'");
-  if (!(in >> key) || key != "values") throw fail("expected 'values'");
+  const TableHeader h = readTableHeader(in, qpath);
+  const int version = h.version, vision = h.vision, sonar_states = h.sonar_states, actions = h.actions;
+  const std::string& map_name = h.map_name;
+  const std::string& config_hash = h.config_hash;
+  std::string key;
   if (vision < 1 || sonar_states < 129 || actions != kNumActions || vision > 1000 || sonar_states > 1000000) {
     throw fail("implausible dimensions " + std::to_string(vision) + " x " + std::to_string(sonar_states) + " x " + std::to_string(actions));
   }
