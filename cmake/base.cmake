@@ -63,6 +63,10 @@ if(CATKIN_ENABLE_TESTING AND TARGET yamabico_base_node)
       add_dependencies(test_base_${t} ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_base_node yamabico_base_emulator)
     endif()
   endforeach()
+  # base_faults also checks reset_random against the scenario generator (sim core, message conversions).
+  if(TARGET test_base_faults)
+    target_link_libraries(test_base_faults yamabico_ros_common yamabico_sim_core)
+  endif()
   # The whole bringup against the emulator reaches the target: needs the shipped policy.
   if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/base_policy.test AND EXISTS ${PROJECT_SOURCE_DIR}/config/policies/default/q_table.txt)
     add_rostest_gtest(test_base_policy test/ros/base_policy.test test/ros/test_base_policy.cpp)

@@ -1,7 +1,13 @@
-// rostest (base_faults.test): faults injected by the emulator are counted by the driver and survived.
+// rostest (base_faults.test): faults injected by the emulator are counted by the driver and survived;
+// the emulator's reset_random places the scenarios of its own seeded sequence.
 #include <nav_msgs/Odometry.h>
 
 #include "test_base_common.h"
+#include "yamabico_rl/ResetRandom.h"
+#include "yamabico_rl/common/seeds.h"
+#include "yamabico_rl/ros/conversions.h"
+#include "yamabico_rl/ros/ros_params.h"
+#include "yamabico_rl/sim/scenario.h"
 
 using namespace yamabico_rl;
 using yamabico_rl::test::waitFor;
@@ -50,6 +56,37 @@ TEST(BaseFaults, GarbageAndBadCrcsAreCountedAndSurvived) {
   const int before = odom;
   ASSERT_TRUE(waitFor([&] { return odom >= before + 10; }, 2.0));
   EXPECT_TRUE(w.motorsAre(1, -1));
+}
+
+// reset_random without a seed: the next episode's own scenario, drawn from (seed, episode) as
+// yamabico_sim and the trainer draw it, so two in a row are episodes e and e + 1 of that stream;
+// with a seed, the scenario of that seed.
+TEST(BaseFaults, ResetRandomPlacesTheSeededSequence) {
+  sim::SimConfig sc;
+  ros_params::Reader reader{ros::NodeHandle("/yamabico_base_emulator")};
+  sc.visit(reader);
+  auto drawn = [&](uint64_t seed) { return sim::ScenarioGenerator(sc, seed).next(); };
+  auto same = [](const sim::Scenario& a, const sim::Scenario& b) {
+    return a.robot.x == b.robot.x && a.robot.y == b.robot.y && a.robot.theta == b.robot.theta &&
+           a.target_x == b.target_x && a.target_y == b.target_y;
+  };
+  ResetRandom first, second, seeded;
+  first.request.seed = second.request.seed = -1;
+  seeded.request.seed = 77;
+  ASSERT_TRUE(ros::service::waitForService("/yamabico_base_emulator/reset_random", 10.0));
+  ASSERT_TRUE(ros::service::call("/yamabico_base_emulator/reset_random", first));
+  ASSERT_TRUE(ros::service::call("/yamabico_base_emulator/reset_random", second));
+  ASSERT_TRUE(ros::service::call("/yamabico_base_emulator/reset_random", seeded));
+  const sim::Scenario a = fromMsg(first.response.scenario), b = fromMsg(second.response.scenario);
+  int found = -1;
+  for (uint64_t e = 1; e <= 50 && found < 0; ++e) {
+    const uint64_t base = static_cast<uint64_t>(sc.seed);
+    if (same(a, drawn(streamSeed(base, e, kStreamScenario))) && same(b, drawn(streamSeed(base, e + 1, kStreamScenario)))) {
+      found = static_cast<int>(e);
+    }
+  }
+  EXPECT_GT(found, 0) << "the two scenarios are not consecutive episodes of the seeded stream";
+  EXPECT_TRUE(same(fromMsg(seeded.response.scenario), drawn(77)));
 }
 
 int main(int argc, char** argv) {
