@@ -452,14 +452,12 @@ void CameraModel::render(const Scenario& scene, const Pose2D& robot, cv::Mat& im
     make_cylinder(obstacle, ob.x, ob.y, ob.width, field_.obstacle_height);
     has_obstacle = true;
   } else if (ob.shape == Obstacle::Shape::Box && ob.width > 0 && ob.height > 0) {
-    const double c = std::cos(ob.theta), sn = std::sin(ob.theta);
-    const double hx = 0.5 * ob.width, hy = 0.5 * ob.height;
-    const double lx[4] = {-hx, hx, hx, -hx}, ly[4] = {-hy, -hy, hy, hy};
+    const auto corners = boxCorners(ob);
     obstacle.n = 4;
     obstacle.height = field_.obstacle_height;
     for (int i = 0; i < 4; ++i) {
-      obstacle.fx[i] = ob.x + c * lx[i] - sn * ly[i];
-      obstacle.fy[i] = ob.y + sn * lx[i] + c * ly[i];
+      obstacle.fx[i] = corners[i][0];
+      obstacle.fy[i] = corners[i][1];
     }
     has_obstacle = true;
   }

@@ -21,6 +21,15 @@ Obstacle::Shape parseShape(const std::string& name) {
   throw std::invalid_argument("unknown obstacle shape '" + name + "' (expected box, cylinder or none)");
 }
 
+std::array<std::array<double, 2>, 4> boxCorners(const Obstacle& b) {
+  const double c = std::cos(b.theta), sn = std::sin(b.theta);
+  const double hx = 0.5 * b.width, hy = 0.5 * b.height;
+  const double lx[4] = {-hx, hx, hx, -hx}, ly[4] = {-hy, -hy, hy, hy};
+  std::array<std::array<double, 2>, 4> out;
+  for (int i = 0; i < 4; ++i) out[i] = {b.x + c * lx[i] - sn * ly[i], b.y + sn * lx[i] + c * ly[i]};
+  return out;
+}
+
 const char* outcomeName(Outcome o) {
   switch (o) {
     case Outcome::Success: return "success";

@@ -134,15 +134,8 @@ void World::reset(const Scenario& scenario) {
   if (config_.sonar.corner_echo_range > 0.0) {
     const double f = config_.field.size;
     corners_ = {{0.0, 0.0}, {f, 0.0}, {0.0, f}, {f, f}};
-    const Obstacle& o = scenario.obstacle;
-    if (o.shape == Obstacle::Shape::Box) {
-      const double c = std::cos(o.theta), sn = std::sin(o.theta);
-      for (int sx : {-1, 1}) {
-        for (int sy : {-1, 1}) {
-          const double lx = sx * o.width / 2, ly = sy * o.height / 2;
-          corners_.emplace_back(o.x + c * lx - sn * ly, o.y + sn * lx + c * ly);
-        }
-      }
+    if (scenario.obstacle.shape == Obstacle::Shape::Box) {
+      for (const auto& c : boxCorners(scenario.obstacle)) corners_.emplace_back(c[0], c[1]);
     }
   }
 

@@ -31,9 +31,7 @@ class Tracer : public learning::Controller {
   learning::Controller& inner_;
   const sim::World& world_;
 };
-}  // namespace
 
-namespace {
 /** Outcomes of a group of scenarios. */
 struct Tally {
   long long n = 0, success = 0, collision = 0;

@@ -4,6 +4,7 @@
  * @brief Plain geometric types of the simulator, in the map frame: origin at the field's lower-left
  * corner, x right, y up, metres and radians (REP-103).
  */
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -45,6 +46,9 @@ struct Obstacle {
   double width = 0.0;   //!< [m] box size along its own x axis; cylinder diameter
   double height = 0.0;  //!< [m] box size along its own y axis; cylinder: equal to width
 };
+
+/** @brief The four corners of a box's footprint, counter-clockwise, [m] (x, y) in the map frame. */
+std::array<std::array<double, 2>, 4> boxCorners(const Obstacle& box);
 
 /** @brief "box", "cylinder", "none". */
 const char* shapeName(Obstacle::Shape s);
