@@ -66,10 +66,6 @@ TEST(BaseFaults, ResetRandomPlacesTheSeededSequence) {
   ros_params::Reader reader{ros::NodeHandle("/yamabico_base_emulator")};
   sc.visit(reader);
   auto drawn = [&](uint64_t seed) { return sim::ScenarioGenerator(sc, seed).next(); };
-  auto same = [](const sim::Scenario& a, const sim::Scenario& b) {
-    return a.robot.x == b.robot.x && a.robot.y == b.robot.y && a.robot.theta == b.robot.theta &&
-           a.target_x == b.target_x && a.target_y == b.target_y;
-  };
   ResetRandom first, second, seeded;
   first.request.seed = second.request.seed = -1;
   seeded.request.seed = 77;
@@ -81,12 +77,12 @@ TEST(BaseFaults, ResetRandomPlacesTheSeededSequence) {
   int found = -1;
   for (uint64_t e = 1; e <= 50 && found < 0; ++e) {
     const uint64_t base = static_cast<uint64_t>(sc.seed);
-    if (same(a, drawn(streamSeed(base, e, kStreamScenario))) && same(b, drawn(streamSeed(base, e + 1, kStreamScenario)))) {
+    if (a == drawn(streamSeed(base, e, kStreamScenario)) && b == drawn(streamSeed(base, e + 1, kStreamScenario))) {
       found = static_cast<int>(e);
     }
   }
   EXPECT_GT(found, 0) << "the two scenarios are not consecutive episodes of the seeded stream";
-  EXPECT_TRUE(same(fromMsg(seeded.response.scenario), drawn(77)));
+  EXPECT_TRUE(fromMsg(seeded.response.scenario) == drawn(77));
 }
 
 int main(int argc, char** argv) {

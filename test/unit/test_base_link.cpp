@@ -274,19 +274,15 @@ TEST(BaseEmulatorScenarios, TheNextScenarioIsTheSimulatorsForThatEpisode) {
   auto drawn = [&](uint64_t episode) {
     return sim::ScenarioGenerator(sc, streamSeed(static_cast<uint64_t>(sc.seed), episode, kStreamScenario)).next();
   };
-  auto same = [](const sim::Scenario& a, const sim::Scenario& b) {
-    return a.robot.x == b.robot.x && a.robot.y == b.robot.y && a.robot.theta == b.robot.theta &&
-           a.target_x == b.target_x && a.target_y == b.target_y;
-  };
   BaseEmulator emu(EmulatorConfig{}, sc);
   EXPECT_EQ(emu.episode(), 0u);
-  EXPECT_TRUE(same(emu.world().scenario(), drawn(0)));
+  EXPECT_TRUE(emu.world().scenario() == drawn(0));
   emu.startNextScenario();
   EXPECT_EQ(emu.episode(), 1u);
   EXPECT_EQ(emu.stats().episodes, 1u);  // the first ended as a reset
-  EXPECT_TRUE(same(emu.world().scenario(), drawn(1)));
+  EXPECT_TRUE(emu.world().scenario() == drawn(1));
   emu.startNextScenario();
   EXPECT_EQ(emu.episode(), 2u);
-  EXPECT_TRUE(same(emu.world().scenario(), drawn(2)));
-  EXPECT_FALSE(same(drawn(1), drawn(2)));
+  EXPECT_TRUE(emu.world().scenario() == drawn(2));
+  EXPECT_FALSE(drawn(1) == drawn(2));
 }

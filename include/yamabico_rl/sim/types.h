@@ -16,6 +16,7 @@ struct Pose2D {
   double x = 0.0;      //!< [m]
   double y = 0.0;      //!< [m]
   double theta = 0.0;  //!< [rad]
+  bool operator==(const Pose2D& o) const { return x == o.x && y == o.y && theta == o.theta; }
 };
 
 /** @brief Wraps an angle to (-pi, pi]. */
@@ -45,6 +46,9 @@ struct Obstacle {
   double theta = 0.0;   //!< [rad] orientation (boxes)
   double width = 0.0;   //!< [m] box size along its own x axis; cylinder diameter
   double height = 0.0;  //!< [m] box size along its own y axis; cylinder: equal to width
+  bool operator==(const Obstacle& o) const {
+    return shape == o.shape && x == o.x && y == o.y && theta == o.theta && width == o.width && height == o.height;
+  }
 };
 
 /** @brief The four corners of a box's footprint, counter-clockwise, [m] (x, y) in the map frame. */
@@ -61,6 +65,10 @@ struct Scenario {
   double target_x = 0.0;  //!< [m] centre of the target cylinder
   double target_y = 0.0;  //!< [m]
   Obstacle obstacle;
+  /** @brief Exactly the same placement (every field equal). */
+  bool operator==(const Scenario& o) const {
+    return robot == o.robot && target_x == o.target_x && target_y == o.target_y && obstacle == o.obstacle;
+  }
 };
 
 /** @brief How an episode ended. */
