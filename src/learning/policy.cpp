@@ -138,6 +138,27 @@ std::string contentHash(const std::string& bytes) {
   return buf;
 }
 
+std::string withTableHash(const std::string& summary_json, const std::string& table_hash) {
+  const size_t open = summary_json.find_first_not_of(" \t\r\n");
+  const size_t close = summary_json.find_last_not_of(" \t\r\n");
+  if (open == std::string::npos || summary_json[open] != '{' || summary_json[close] != '}') {
+    throw PolicyError("the training summary is not a JSON object");
+  }
+  if (!summaryTableHash(summary_json).empty()) throw PolicyError("the training summary already names a table");
+  const std::string field = std::string("\"") + kSummaryTableKey + "\": \"" + table_hash + "\"";
+  const size_t last = summary_json.find_last_not_of(" \t\r\n", close - 1);  // the last value's end, or the '{'
+  if (last == open) return summary_json.substr(0, close) + field + summary_json.substr(close);
+  return summary_json.substr(0, last + 1) + ",\n  " + field + summary_json.substr(last + 1);
+}
+
+std::string summaryTableHash(const std::string& summary_json) {
+  const std::string key = std::string("\"") + kSummaryTableKey + "\": \"";
+  const size_t at = summary_json.find(key);
+  if (at == std::string::npos) return "";
+  const size_t start = at + key.size(), end = summary_json.find('"', start);
+  return end == std::string::npos ? std::string() : summary_json.substr(start, end - start);
+}
+
 void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap& map, int vision_states,
                 const std::string& config_yaml, const std::string& summary_json) {
   try {
@@ -164,8 +185,6 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
     }
     writeFileAtomically(dir + "/" + kConfigFile, config_yaml);
   }
-  if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", summary_json);
-
   std::string text;
   text.reserve(static_cast<size_t>(q.states()) * 9 * 12 + 256);
   text += "yamabico_q_table " + std::to_string(kPolicyVersion) + "\n";
@@ -184,6 +203,9 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
     text += "\n";
   }
   text += "end\n";
+  // The summary names the table it belongs to: a save killed between the two leaves a summary that
+  // loadPolicy recognises as another table's.
+  if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", withTableHash(summary_json, contentHash(text)));
   writeFileAtomically(dir + "/q_table.txt", text);  // the commit point
   std::remove((dir + "/" + kPreviousConfigFile).c_str());  // the table names the new config now
   for (const std::string& name : listDir(dir)) {     // maps no table names any more
@@ -245,7 +267,13 @@ Policy loadPolicy(const std::string& dir, const PolicyExpectation& expect) {
   }
   std::string why;
   if (!findTableConfig(dir, version, config_hash, p.config_yaml, why)) throw PolicyError(why);
-  readFile(dir + "/summary.json", p.summary_json);
+  if (readFile(dir + "/summary.json", p.summary_json)) {
+    const std::string named = summaryTableHash(p.summary_json);
+    if (!named.empty() && named != contentHash(text)) {
+      p.summary_json.clear();
+      p.summary_stale = true;
+    }
+  }
   return p;
 }
 

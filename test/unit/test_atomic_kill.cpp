@@ -6,8 +6,9 @@
 // the temporary files the killed saves leave behind do not disturb a later load, and the next save
 // removes them. config.yaml has a fixed name and is written before the table; the table names its
 // hash, and a save that changes it keeps the previous one (config.prev.yaml) until its table is
-// committed: every load comes with its table's own config. summary.json is not checked (the test
-// prints how often it is the other save's).
+// committed: every load comes with its table's own config. summary.json, also written before the table,
+// names the table's hash: a load gives the table's own summary, or none when the file on disk is the
+// other save's (summary_stale).
 // Also: corrupt policy and map files are refused with a message naming the file.
 #include <gtest/gtest.h>
 
@@ -126,7 +127,7 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
   std::mt19937 rng(kSeed);
   std::uniform_int_distribution<int> whole(0, 2);
   std::uniform_real_distribution<double> fraction(0.0, 1.0);
-  int seen_a = 0, seen_b = 0, kept_previous_config = 0, other_summary = 0, max_tmp = 0;
+  int seen_a = 0, seen_b = 0, kept_previous_config = 0, stale_summary = 0, max_tmp = 0;
   long long completed = 0, waited = 0;
   for (int k = 0; k < kKills; ++k) {
     const int n = whole(rng);
@@ -184,7 +185,18 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     ASSERT_TRUE(p.map == own.map) << "kill " << k << ": the table came with the other content's map";
     ASSERT_EQ(p.config_yaml, own.config) << "kill " << k << ": the table came with the other content's config";
     kept_previous_config += readAll(tmp.path + "/policy/config.yaml") != own.config;
-    other_summary += p.summary_json != own.summary;
+    const Content& other = is_a ? b : a;
+    if (p.summary_stale) {
+      ASSERT_TRUE(p.summary_json.empty()) << "kill " << k;
+      ASSERT_NE(readAll(tmp.path + "/policy/summary.json").find(other.summary.substr(0, other.summary.size() - 2)),
+                std::string::npos)
+          << "kill " << k << ": a summary called stale that is not the other save's";
+      ++stale_summary;
+    } else {
+      ASSERT_EQ(p.summary_json,
+                learning::withTableHash(own.summary, learning::contentHash(readAll(tmp.path + "/policy/q_table.txt"))))
+          << "kill " << k << ": the table came with another summary";
+    }
     (is_a ? seen_a : seen_b)++;
     sonar::KohonenMap m{1, 1, sonar::Topology::kRectangular, 7, 2.5};
     try {
@@ -196,9 +208,9 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     max_tmp = std::max(max_tmp, countTemporaries(tmp.path));
   }
   std::printf("%s: %d kills: policy A %d times, B %d times (its config from config.prev.yaml %d times); %lld "
-              "saves completed; summary.json the other save's %d times; up to %d leftover temporary files\n",
+              "saves completed; summary.json the other save's (and not given) %d times; up to %d leftover temporary files\n",
               same_config ? "one config" : "two configs", kKills, seen_a, seen_b, kept_previous_config, completed,
-              other_summary, max_tmp);
+              stale_summary, max_tmp);
   // The kills fell across the alternation (else the test would not test anything).
   EXPECT_GE(completed, waited);
   EXPECT_GT(waited, 0);

@@ -203,7 +203,8 @@ TEST(Policy, TheTableNamesItsConfig) {
   EXPECT_EQ(readText(dir + "/q_table.txt"), table);
   Policy p = loadPolicy(dir, {11, 136});
   EXPECT_EQ(p.config_yaml, a);
-  EXPECT_EQ(p.summary_json, "{\"wall_s\": 2.5}\n");
+  EXPECT_EQ(p.summary_json, "{\"wall_s\": 2.5,\n  \"q_table\": \"" + contentHash(table) + "\"}\n");
+  EXPECT_FALSE(p.summary_stale);
   EXPECT_FALSE(std::ifstream(dir + "/config.prev.yaml").good()) << "kept after its table was committed";
 
   // A save of config b killed after its config.yaml, before its table: the previous pair loads.
@@ -241,6 +242,45 @@ TEST(Policy, TheTableNamesItsConfig) {
   // Saved without a config: a config.yaml left there belongs to no table and is not read.
   savePolicy(dir, q, map, 11, "", "");
   EXPECT_EQ(loadPolicy(dir, {11, 136}).config_yaml, "");
+}
+
+// summary.json names the hash of the table it was saved with. A save killed after its summary and
+// before its table leaves the previous table with the new summary: that summary is not given as the
+// table's (summary_stale). A summary that names no table (older policies) is given as it is.
+TEST(Policy, TheSummaryNamesItsTable) {
+  const std::string dir = tempDir();
+  QTable q(11 * 136, 9), r(11 * 136, 9);
+  r.set(7, 1, 0.5);
+  const sonar::KohonenMap map = smallMap();
+  savePolicy(dir, q, map, 11, "", "{\"run\": 1}\n");
+  const std::string table = readText(dir + "/q_table.txt");
+  EXPECT_EQ(summaryTableHash(readText(dir + "/summary.json")), contentHash(table));
+  Policy p = loadPolicy(dir, {11, 136});
+  EXPECT_EQ(p.summary_json, withTableHash("{\"run\": 1}\n", contentHash(table)));
+  EXPECT_FALSE(p.summary_stale);
+
+  // The next save (another table) killed after its summary: the table stays, its summary is gone.
+  savePolicy(dir, r, map, 11, "", "{\"run\": 2}\n");
+  const std::string next_summary = readText(dir + "/summary.json");
+  std::ofstream(dir + "/q_table.txt") << table;
+  p = loadPolicy(dir, {11, 136});
+  EXPECT_TRUE(p.q == q);
+  EXPECT_TRUE(p.summary_stale);
+  EXPECT_EQ(p.summary_json, "");
+  EXPECT_EQ(readText(dir + "/summary.json"), next_summary) << "the file itself is left alone";
+
+  // A summary without the field (written before it existed) loads as it is.
+  std::ofstream(dir + "/summary.json") << "{\"run\": 0}\n";
+  p = loadPolicy(dir, {11, 136});
+  EXPECT_FALSE(p.summary_stale);
+  EXPECT_EQ(p.summary_json, "{\"run\": 0}\n");
+
+  // The field's formatting: an empty object gets it alone; anything but an object is refused.
+  EXPECT_EQ(withTableHash(" {}\n", "ab"), " {\"q_table\": \"ab\"}\n");
+  EXPECT_EQ(withTableHash("{\n  \"a\": 1\n}\n", "ab"), "{\n  \"a\": 1,\n  \"q_table\": \"ab\"\n}\n");
+  EXPECT_THROW(withTableHash("[1]", "ab"), PolicyError);
+  EXPECT_THROW(withTableHash("", "ab"), PolicyError);
+  EXPECT_THROW(withTableHash("{\"q_table\": \"cd\"}", "ab"), PolicyError);
 }
 
 // What killed saves leave ("<file>.tmp.XXXXXX" of the policy's own files) is removed by the next save;

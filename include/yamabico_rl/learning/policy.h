@@ -54,7 +54,10 @@ struct Policy {
   QTable q{1, 1};
   sonar::KohonenMap map{1, 1, sonar::Topology::kRectangular, 7, 1.0};
   std::string config_yaml;   //!< the text of config.yaml ("" when absent)
-  std::string summary_json;  //!< the text of summary.json ("" when absent)
+  std::string summary_json;  //!< the text of summary.json ("" when absent or stale)
+  /** @brief summary.json names another table (a save killed between its summary and its table):
+   * summary_json is left empty rather than describe a table it does not belong to. */
+  bool summary_stale = false;
 };
 
 constexpr const char* kConfigFile = "config.yaml";
@@ -74,7 +77,18 @@ std::string contentHash(const std::string& bytes);
  * One process saves into a policy directory at a time (savePolicy calls it first). */
 void removeStaleTemporaries(const std::string& dir);
 
-/** @brief Writes a policy directory (created when missing). */
+/** @brief The key under which summary.json names its table's hash (contentHash of q_table.txt). */
+constexpr const char* kSummaryTableKey = "q_table";
+
+/** @brief @p summary_json (a JSON object) with a last field "q_table": "<table_hash>"; throws
+ * PolicyError for anything else or for a summary that already names a table. */
+std::string withTableHash(const std::string& summary_json, const std::string& table_hash);
+
+/** @brief The table hash a summary names, "" when it names none (a summary older than the field). */
+std::string summaryTableHash(const std::string& summary_json);
+
+/** @brief Writes a policy directory (created when missing). summary.json (when @p summary_json is not
+ * empty) gains the table's hash, written before the table: the table is the commit point. */
 void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap& map, int vision_states,
                 const std::string& config_yaml, const std::string& summary_json);
 
