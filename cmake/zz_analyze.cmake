@@ -3,6 +3,8 @@
 catkin_install_python(PROGRAMS scripts/yamabico_analyze DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Is there a better greedy policy next to a learned one? (a diagnostic, docs/LEARNING.md)
 catkin_install_python(PROGRAMS scripts/yamabico_policy_search DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The policy-directory reader both import from beside themselves (the devel space runs them from scripts/).
+install(FILES scripts/yamabico_policy_dir.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # The script on synthetic 11 x (4 + 128) policies with known patterns; corrupt policies refused.

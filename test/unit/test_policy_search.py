@@ -5,6 +5,7 @@ the last count when evaluated again, every change is the greedy action of its st
 input is refused with a message. (ctest: test_policy_search; YAMABICO_EVALUATE names the evaluator.)"""
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -69,7 +70,7 @@ class Refused(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             p = search("--policy", os.path.join(d, "none"), "--scenarios", SCENARIOS, "--out", os.path.join(d, "o"))
             self.assertEqual(p.returncode, 1)
-            self.assertIn("cannot read", p.stderr)
+            self.assertIn("no policy directory", p.stderr)
             empty = os.path.join(d, "empty.yaml")
             with open(empty, "w") as f:
                 f.write("[]\n")
@@ -77,6 +78,35 @@ class Refused(unittest.TestCase):
             self.assertEqual(p.returncode, 1)
             self.assertIn("holds no scenarios", p.stderr)
             self.assertFalse(os.path.exists(os.path.join(d, "o")))
+
+    def test_the_tables_own_config(self):
+        # The shipped policy as a retraining killed before its table leaves it: config.yaml the next
+        # save's, config.prev.yaml the table's. The search reads the table's and writes it with the
+        # result; with config.yaml edited and no config.prev.yaml the policy is refused.
+        with tempfile.TemporaryDirectory() as d:
+            pol = os.path.join(d, "pol")
+            shutil.copytree(SHIPPED, pol)
+            with open(os.path.join(SHIPPED, "config.yaml")) as f:
+                own = f.read()
+            with open(os.path.join(pol, "config.prev.yaml"), "w") as f:
+                f.write(own)
+            with open(os.path.join(pol, "config.yaml"), "w") as f:
+                f.write(own.replace("reverse_actions: false", "reverse_actions: true"))
+            out = os.path.join(d, "o")
+            p = search("--policy", pol, "--scenarios", SCENARIOS, "--out", out, "--rounds", "1", "--top", "1",
+                       "--accept", "1", "--jobs", "1")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(out, "config.yaml")) as f:
+                self.assertEqual(f.read(), own)
+            self.assertFalse(os.path.exists(os.path.join(out, "config.prev.yaml")))
+            ev = subprocess.run([EVALUATE, "--scenarios", SCENARIOS, "--policy", out], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, universal_newlines=True, timeout=300)
+            self.assertEqual(ev.returncode, 0, ev.stderr)
+            os.remove(os.path.join(pol, "config.prev.yaml"))
+            p = search("--policy", pol, "--scenarios", SCENARIOS, "--out", os.path.join(d, "o2"))
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("edited or replaced", p.stderr)
+            self.assertFalse(os.path.exists(os.path.join(d, "o2")))
 
 
 if __name__ == "__main__":
