@@ -170,21 +170,6 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   if (q.states() != vision_states * sonar_states) throw PolicyError("the Q table does not fit the map's state space");
   const std::string map_text = sonar::somMapToString(map);
   const std::string map_name = "som_" + contentHash(map_text) + ".map";
-  removeStaleTemporaries(dir);
-  writeFileAtomically(dir + "/" + map_name, map_text);
-  // config.yaml has a fixed name, so a new one cannot appear together with the table. While the config
-  // changes, the committed table's own config is kept as config.prev.yaml until the new table is
-  // committed: a save killed in between leaves the previous table with its config there (the table
-  // names its hash). An unchanged config (the policy node's periodic saves) is not written again.
-  std::string current_config, committed;
-  if (!config_yaml.empty() && !(readFile(dir + "/" + kConfigFile, current_config) && current_config == config_yaml)) {
-    std::string previous;
-    if (committedConfig(dir, committed) && !committed.empty() && committed != config_yaml &&
-        !(readFile(dir + "/" + kPreviousConfigFile, previous) && previous == committed)) {
-      writeFileAtomically(dir + "/" + kPreviousConfigFile, committed);
-    }
-    writeFileAtomically(dir + "/" + kConfigFile, config_yaml);
-  }
   std::string text;
   text.reserve(static_cast<size_t>(q.states()) * 9 * 12 + 256);
   text += "yamabico_q_table " + std::to_string(kPolicyVersion) + "\n";
@@ -204,8 +189,26 @@ void savePolicy(const std::string& dir, const QTable& q, const sonar::KohonenMap
   }
   text += "end\n";
   // The summary names the table it belongs to: a save killed between the two leaves a summary that
-  // loadPolicy recognises as another table's.
-  if (!summary_json.empty()) writeFileAtomically(dir + "/summary.json", withTableHash(summary_json, contentHash(text)));
+  // loadPolicy recognises as another table's. Built before anything is written, so a summary that is
+  // not a JSON object changes nothing.
+  const std::string summary = summary_json.empty() ? std::string() : withTableHash(summary_json, contentHash(text));
+
+  removeStaleTemporaries(dir);
+  writeFileAtomically(dir + "/" + map_name, map_text);
+  // config.yaml has a fixed name, so a new one cannot appear together with the table. While the config
+  // changes, the committed table's own config is kept as config.prev.yaml until the new table is
+  // committed: a save killed in between leaves the previous table with its config there (the table
+  // names its hash). An unchanged config (the policy node's periodic saves) is not written again.
+  std::string current_config, committed;
+  if (!config_yaml.empty() && !(readFile(dir + "/" + kConfigFile, current_config) && current_config == config_yaml)) {
+    std::string previous;
+    if (committedConfig(dir, committed) && !committed.empty() && committed != config_yaml &&
+        !(readFile(dir + "/" + kPreviousConfigFile, previous) && previous == committed)) {
+      writeFileAtomically(dir + "/" + kPreviousConfigFile, committed);
+    }
+    writeFileAtomically(dir + "/" + kConfigFile, config_yaml);
+  }
+  if (!summary.empty()) writeFileAtomically(dir + "/summary.json", summary);
   writeFileAtomically(dir + "/q_table.txt", text);  // the commit point
   std::remove((dir + "/" + kPreviousConfigFile).c_str());  // the table names the new config now
   for (const std::string& name : listDir(dir)) {     // maps no table names any more

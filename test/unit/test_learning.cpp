@@ -281,6 +281,12 @@ TEST(Policy, TheSummaryNamesItsTable) {
   EXPECT_THROW(withTableHash("[1]", "ab"), PolicyError);
   EXPECT_THROW(withTableHash("", "ab"), PolicyError);
   EXPECT_THROW(withTableHash("{\"q_table\": \"cd\"}", "ab"), PolicyError);
+  // A save with such a summary is refused before it writes anything.
+  const std::string before = readText(dir + "/q_table.txt");
+  EXPECT_THROW(savePolicy(dir, r, map, 11, "b: 1\n", "[not an object]\n"), PolicyError);
+  EXPECT_EQ(readText(dir + "/q_table.txt"), before);
+  EXPECT_FALSE(std::ifstream(dir + "/config.yaml").good());
+  EXPECT_EQ(readText(dir + "/summary.json"), "{\"run\": 0}\n");
 }
 
 // What killed saves leave ("<file>.tmp.XXXXXX" of the policy's own files) is removed by the next save;
