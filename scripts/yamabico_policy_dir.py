@@ -54,7 +54,8 @@ def table_config(d, qpath, config_hash):
         previous = read_bytes(prev)
         if previous is None or content_hash(previous) != config_hash:
             raise PolicyDirError("%s is not the configuration %s was saved with (its hash is %s, the table names %s): "
-                                 "it was edited or replaced" % (cpath, qpath, content_hash(data), config_hash))
+                                 "it was edited or replaced; restore it, or save the policy again"
+                                 % (cpath, qpath, content_hash(data), config_hash))
         data = previous
     return data.decode("utf-8", "replace")
 
