@@ -15,6 +15,9 @@ import yaml
 NUM_ACTIONS = 9
 NEAR_CODES = 128                # the last 128 sonar states are the near zone's codes
 REVERSE_ACTIONS = (0, 1, 3)     # Bw/Bw, Bw/St, St/Bw: LearnConfig::actionMask() without reverse actions
+# include/yamabico_rl/learning/state_space.h: index = (left + 1) * 3 + (right + 1), levels -1 Bw, 0 St, 1 Fw.
+LEVEL_NAMES = {-1: "Bw", 0: "St", 1: "Fw"}
+ACTION_NAMES = ["%s/%s" % (LEVEL_NAMES[a // 3 - 1], LEVEL_NAMES[a % 3 - 1]) for a in range(NUM_ACTIONS)]
 VERSIONS = ("1", "2")
 
 

@@ -25,8 +25,9 @@
  * at any moment leaves the previous table loadable with its own map (content-addressed) and its own
  * config (the table names its hash; config.yaml or, when the kill came between the two, config.prev.yaml)
  * or the new one, never a mixture. A config.yaml that is neither is refused (it was edited or replaced:
- * it decides the actions and the simulator the table is read with). summary.json is informational and
- * not checked: a killed save can leave the next save's summary with the previous table. Version 1
+ * it decides the actions and the simulator the table is read with). summary.json ends with the table's
+ * hash ("q_table": contentHash of q_table.txt): a killed save can leave the next save's summary with
+ * the previous table, and the loader then gives no summary (Policy::summary_stale). Version 1
  * tables (no hash) still load, with config.prev.yaml when a save over them was killed, else with
  * config.yaml. Loading checks the header, the
  * dimensions against the map, the map's and the config's hash, and that every value is finite;
