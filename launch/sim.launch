@@ -11,7 +11,8 @@
      yamabico_explorer   (controller:=explorer) random wheel commands (record_csv:=FILE records the
                          front sonar ranges; the quantizer then runs on the map argument)
      With respawn:=true (the default) a node that dies is restarted and the system carries on; the
-     simulator stops the robot while no wheel command comes (cmd_timeout).
+     simulator stops the robot while no wheel command comes (cmd_timeout). With respawn:=false every
+     node but rviz is required: one that dies ends the launch.
      rviz                config/yamabico_rl.rviz -->
 <launch>
   <arg name="rviz" default="true" doc="open rviz"/>
@@ -39,12 +40,15 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="max_episodes" value="$(arg max_episodes)"/>
     <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="required" value="$(eval not arg('respawn'))"/>
   </include>
 
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" respawn="$(arg respawn)"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" respawn="$(arg respawn)"
+        required="$(eval not arg('respawn'))"/>
 
   <include file="$(find yamabico_rl)/launch/tracker.launch">
     <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="required" value="$(eval not arg('respawn'))"/>
   </include>
   <include file="$(find yamabico_rl)/launch/quantizer.launch">
     <arg name="map_file" value="$(arg map_used)"/>
@@ -57,10 +61,11 @@
     <arg name="map" value="$(arg map_used)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="required" value="$(eval not arg('respawn'))"/>
   </include>
 
   <node unless="$(arg with_policy)" pkg="yamabico_rl" type="yamabico_explorer" name="yamabico_explorer" output="screen"
-        respawn="$(arg respawn)">
+        respawn="$(arg respawn)" required="$(eval not arg('respawn'))">
     <rosparam command="load" file="$(find yamabico_rl)/config/explorer.yaml"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="lockstep" value="$(arg lockstep)"/>

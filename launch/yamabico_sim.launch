@@ -1,5 +1,6 @@
 <!-- The simulator node alone: loads config/sim.yaml (the simulator) and config/sim_node.yaml (the node)
-     into its private namespace. Included by sim.launch and the rostests. -->
+     into its private namespace. Included by sim.launch and the rostests. Without respawn the node is
+     required (its end ends the launch) when max_episodes is set, or when `required` is true. -->
 <launch>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml"/>
   <arg name="seed" default="1"/>
@@ -7,10 +8,11 @@
   <arg name="lockstep" default="false"/>
   <arg name="max_episodes" default="0"/>
   <arg name="output" default="screen"/>
-  <arg name="respawn" default="false"/>
+  <arg name="respawn" default="false" doc="restart the node when it dies"/>
+  <arg name="required" default="false" doc="end the whole launch when the node dies (not with respawn; implied by max_episodes)"/>
 
   <node pkg="yamabico_rl" type="yamabico_sim" name="yamabico_sim" output="$(arg output)"
-        respawn="$(arg respawn)" required="$(eval not arg('respawn') and arg('max_episodes') != 0)">
+        respawn="$(arg respawn)" required="$(eval not arg('respawn') and (arg('required') or arg('max_episodes') != 0))">
     <rosparam command="load" file="$(arg sim_config)"/>
     <rosparam command="load" file="$(find yamabico_rl)/config/sim_node.yaml"/>
     <param name="seed" value="$(arg seed)"/>
