@@ -48,7 +48,7 @@ struct AllParams {
 
 BaseEmulatorRos::BaseEmulatorRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv_(nh_priv) {
   AllParams all{cfg_, emu_cfg_, sim_cfg_};
-  ros_params::load(nh_priv_, all, {"diagnostic_period"});
+  ros_params::load(nh_priv_, all);
   emu_cfg_.check();
   sim_cfg_.check();
 

@@ -52,7 +52,7 @@ int nearestLevel(double speed, double wheel_speed) {
 }
 
 BaseRos::BaseRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv_(nh_priv) {
-  ros_params::load(nh_priv_, cfg_, {"diagnostic_period"});
+  ros_params::load(nh_priv_, cfg_);
   cfg_.check();
   odometry_.setGeometry(cfg_.ticks_per_metre > 0 ? cfg_.ticks_per_metre : 10000.0, cfg_.wheel_track);
 

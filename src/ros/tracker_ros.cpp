@@ -128,7 +128,7 @@ yamabico_rl::TrackerConfig toReconfigure(const vision::TrackerConfig& c) {
 namespace {
 vision::TrackerConfig loadConfig(ros::NodeHandle& nh_priv) {
   vision::TrackerConfig c;
-  ros_params::load(nh_priv, c, {"queue_size", "min_rate", "max_rate", "image_transport", "diagnostic_period"});
+  ros_params::load(nh_priv, c, {"queue_size", "min_rate", "max_rate", "image_transport"});
   c.check();  // the relations between fields (min <= max, left < right, side names)
   return c;
 }

@@ -62,8 +62,15 @@ class Logger {
 };
 
 /**
+ * @brief diagnostic_updater's own private parameter ([s] between /diagnostics messages, default 1):
+ * every node with an Updater accepts it.
+ */
+constexpr const char* kDiagnosticPeriod = "diagnostic_period";
+
+/**
  * @brief Reads, checks and logs `config` from the private handle. `extra_known` lists private
- * parameters read elsewhere (not part of the struct). Throws ParamError naming the parameter.
+ * parameters read elsewhere (not part of the struct); kDiagnosticPeriod is always known. Throws
+ * ParamError naming the parameter.
  */
 template <class Config>
 void load(const ros::NodeHandle& nh_priv, Config& config, const std::set<std::string>& extra_known = {}) {
@@ -75,7 +82,7 @@ void load(const ros::NodeHandle& nh_priv, Config& config, const std::set<std::st
   for (const std::string& full : all) {
     if (full.compare(0, ns.size(), ns) != 0) continue;
     const std::string rel = full.substr(ns.size());
-    if (!reader.known().count(rel) && !extra_known.count(rel)) {
+    if (!reader.known().count(rel) && !extra_known.count(rel) && rel != kDiagnosticPeriod) {
       throw ParamError("unknown parameter '" + full + "' (misspelt? see the node's documented parameters)");
     }
   }
