@@ -7,7 +7,7 @@
   <arg name="baud" default="115200" doc="baud rate, 8N1"/>
   <arg name="config" default="$(find yamabico_rl)/config/base.yaml" doc="the driver's parameters"/>
   <arg name="publish_tf" default="true" doc="publish odom -> base_link (the odometry authority)"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="required" default="false" doc="end the whole launch when the driver ends (not with respawn)"/>
   <arg name="respawn" default="false" doc="restart the driver when it dies"/>
 

@@ -12,7 +12,7 @@
   <arg name="config" default="$(find yamabico_rl)/config/base_emulator.yaml" doc="the emulated base"/>
   <arg name="publish_camera" default="true" doc="publish the simulated camera image"/>
   <arg name="camera_rate" default="10" doc="[Hz] camera frames"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
 
   <node pkg="yamabico_rl" type="yamabico_base_emulator" name="yamabico_base_emulator" output="$(arg output)">
     <rosparam command="load" file="$(arg sim_config)"/>

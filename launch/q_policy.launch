@@ -17,7 +17,7 @@
   <arg name="config" default="$(find yamabico_rl)/config/policy.yaml" doc="the node's parameters"/>
   <arg name="train_config" default="$(find yamabico_rl)/config/train.yaml" doc="learn mode: the learning parameters"/>
   <arg name="tracker_config" default="$(find yamabico_rl)/config/tracker.yaml" doc="the tracker's parameters (lost side)"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="required" default="false" doc="end the whole launch when the node ends (learn: when done; not with respawn)"/>
   <arg name="respawn" default="false" doc="restart the node when it dies; learn mode: from the table last saved in save_dir"/>
   <arg name="respawn_delay" default="0" doc="[s] wait this long before restarting the node"/>

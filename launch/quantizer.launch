@@ -7,9 +7,9 @@
      (its death ends the launch); respawn:=true restarts it instead. -->
 <launch>
   <arg name="map_file" doc="Kohonen map file written by yamabico som train"/>
-  <arg name="config" default="$(find yamabico_rl)/config/quantizer.yaml"/>
+  <arg name="config" default="$(find yamabico_rl)/config/quantizer.yaml" doc="the quantizer's parameters"/>
   <arg name="nodelet" default="false" doc="run as a nodelet in the manager given by 'manager'"/>
-  <arg name="manager" default="yamabico_manager"/>
+  <arg name="manager" default="yamabico_manager" doc="nodelet:=true: the nodelet manager to load it into"/>
   <arg name="respawn" default="false" doc="restart the node when it dies (instead of ending the launch)"/>
 
   <group unless="$(arg nodelet)">

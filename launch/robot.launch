@@ -30,7 +30,7 @@
   <arg name="with_policy" default="true" doc="false: no q_policy (drive wheel_cmd / cmd_vel yourself)"/>
   <arg name="sync_tolerance" default="0.15" doc="[s] q_policy pairs observation and sonar state within this"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the policy's, else the shipped default"/>
-  <arg name="default_map" default="$(find yamabico_rl)/config/maps/default_12x8.map"/>
+  <arg name="default_map" default="$(find yamabico_rl)/config/maps/default_12x8.map" doc="the map used when neither map nor a policy names one"/>
   <arg name="seed" default="1" doc="seeds the policy's sampling (and the emulator's world)"/>
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="remote_host" default="" doc="run tracker, quantizer and policy on this host (empty: here)"/>
@@ -39,7 +39,7 @@
   <arg name="emulator_link" default="/tmp/yamabico_base" doc="emulate:=true: the emulator's pty symlink"/>
   <arg name="scenario" default="" doc="emulate:=true: scenario YAML to cycle through; empty: random"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF) and the emulated world"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <!-- the map the policy names in its q_table.txt ("map som_<hash>.map"), as train.launch finds it
        (a missing policy stops the launch here, naming the file) -->
   <arg name="map_used" value="$(eval map if map else ((policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if (with_policy and policy) else default_map))"/>

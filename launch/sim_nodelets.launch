@@ -14,15 +14,15 @@
   <arg name="rate" default="30" doc="[Hz] camera and sonar rate (one stamp for both)"/>
   <arg name="width" default="640" doc="[px] camera image width"/>
   <arg name="height" default="480" doc="[px] camera image height"/>
-  <arg name="seed" default="1"/>
-  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml"/>
+  <arg name="seed" default="1" doc="seeds the scenarios, the sensor noise and execute-mode tie breaking"/>
+  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
   <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (execute mode)"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the one the policy names (its som_*.map)"/>
   <arg name="map_used" value="$(eval map if map else (policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]))"/>
   <arg name="sync_tolerance" default="0.01" doc="[s] q_policy pairs halves this close (the simulator stamps both alike)"/>
   <arg name="on_missing_state" default="stop" doc="q_policy, a period without a fresh state: stop or hold"/>
   <arg name="latency_window" default="1000" doc="commands over which q_policy takes the latency percentiles"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
 
   <param name="/use_sim_time" value="false"/>
 

@@ -3,10 +3,10 @@
      file, `nodelet_manager` runs it as a nodelet in that manager instead of as a node; `respawn`
      restarts it when it dies (an including launch file turns it on). -->
 <launch>
-  <arg name="config" default="$(find yamabico_rl)/config/tracker.yaml"/>
-  <arg name="image" default="camera/image_raw"/>
-  <arg name="nodelet_manager" default=""/>
-  <arg name="output" default="screen"/>
+  <arg name="config" default="$(find yamabico_rl)/config/tracker.yaml" doc="the tracker's parameters (colour box, blob, vision-state thresholds)"/>
+  <arg name="image" default="camera/image_raw" doc="the camera image topic to track on"/>
+  <arg name="nodelet_manager" default="" doc="empty: run as a node; else load it as a nodelet into this manager"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="respawn" default="false" doc="restart the node when it dies"/>
   <arg name="required" default="false" doc="end the whole launch when the node dies (not with respawn)"/>
 

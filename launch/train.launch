@@ -19,12 +19,12 @@
   <arg name="policy" default="" doc="policy directory to start from; empty: an all-zero table"/>
   <arg name="save_dir" doc="the policy directory to write"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the start policy's, else the shipped default"/>
-  <arg name="default_map" default="$(find yamabico_rl)/config/maps/default_12x8.map"/>
+  <arg name="default_map" default="$(find yamabico_rl)/config/maps/default_12x8.map" doc="the map used when neither map nor a policy names one"/>
   <arg name="max_episodes" default="1000" doc="stop after this many episodes"/>
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
   <arg name="train_config" default="$(find yamabico_rl)/config/train.yaml" doc="learning parameters"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="required" default="true" doc="end the launch when q_policy is done"/>
   <!-- the map the start policy names in its q_table.txt ("map som_<hash>.map") -->
   <arg name="map_used" value="$(eval map if map else ((policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if policy else default_map))"/>

@@ -2,12 +2,12 @@
      into its private namespace. Included by sim.launch and the rostests. Without respawn the node is
      required (its end ends the launch) when max_episodes is set, or when `required` is true. -->
 <launch>
-  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml"/>
-  <arg name="seed" default="1"/>
-  <arg name="scenario" default=""/>
-  <arg name="lockstep" default="false"/>
-  <arg name="max_episodes" default="0"/>
-  <arg name="output" default="screen"/>
+  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters (loaded with config/sim_node.yaml, the node's own)"/>
+  <arg name="seed" default="1" doc="seeds the scenarios and the sensor noise"/>
+  <arg name="scenario" default="" doc="scenario YAML file to cycle through; empty: random scenarios"/>
+  <arg name="lockstep" default="false" doc="advance one control period per wheel command (publishes /clock)"/>
+  <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
+  <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="respawn" default="false" doc="restart the node when it dies"/>
   <arg name="required" default="false" doc="end the whole launch when the node dies (not with respawn; implied by max_episodes)"/>
 
