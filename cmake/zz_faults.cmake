@@ -1,6 +1,8 @@
 # Faults (issue 7): the respawn launch-prefix of q_policy, kill -9 during a save, the kill/respawn
 # rostest of the sim graph, and roswtf on the running graph.
 install(PROGRAMS scripts/q_policy_resume DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+# robot.launch's env-loader for remote_host: the workspace's setup.bash, then the command.
+install(PROGRAMS scripts/yamabico_env_loader DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 
 if(CATKIN_ENABLE_TESTING)
   # A child saving a policy and a map in a loop, SIGKILLed at seeded moments; corrupt files refused.

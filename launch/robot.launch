@@ -17,7 +17,8 @@
      rviz                    (rviz:=true) config/yamabico_rl.rviz
      With remote_host:=HOST the tracker, quantizer and policy run on that workstation (a ROS <machine>, as
      the paper ran image processing and learning beside the robot): HOST must reach this master, have the
-     package installed at the same path, and remote_env_loader must name its environment script. -->
+     package installed at the same path (the default remote_env_loader, scripts/yamabico_env_loader,
+     sources that workspace's setup.bash there), and accept ssh logins from here as remote_user. -->
 <launch>
   <arg name="emulate" default="false" doc="run against yamabico_base_emulator instead of the robot"/>
   <arg name="port" default="/dev/ttyUSB0" doc="the base's serial device (ignored with emulate:=true)"/>
@@ -35,7 +36,8 @@
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="remote_host" default="" doc="run tracker, quantizer and policy on this host (empty: here)"/>
   <arg name="remote_user" default="$(optenv USER root)" doc="user on remote_host"/>
-  <arg name="remote_env_loader" default="$(optenv ROS_ENV_LOADER /opt/ros/noetic/env.sh)" doc="environment script on remote_host"/>
+  <arg name="remote_env_loader" default="$(optenv ROS_ENV_LOADER)" doc="environment script on remote_host; empty: scripts/yamabico_env_loader (this workspace's setup.bash, at the same path there)"/>
+  <arg name="env_loader_used" value="$(eval remote_env_loader or (find('yamabico_rl') + '/scripts/yamabico_env_loader'))"/>
   <arg name="emulator_link" default="/tmp/yamabico_base" doc="emulate:=true: the emulator's pty symlink"/>
   <arg name="scenario" default="" doc="emulate:=true: scenario YAML to cycle through; empty: random"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF) and the emulated world"/>
@@ -73,7 +75,7 @@
   <!-- Perception and policy: here, or on remote_host. -->
   <group>
     <machine if="$(eval remote_host != '')" name="workstation" address="$(arg remote_host)" user="$(arg remote_user)"
-             env-loader="$(arg remote_env_loader)" default="true"/>
+             env-loader="$(arg env_loader_used)" default="true"/>
     <include file="$(find yamabico_rl)/launch/tracker.launch">
       <arg name="output" value="$(arg output)"/>
     </include>
