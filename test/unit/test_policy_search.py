@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """scripts/yamabico_policy_search on the shipped policy and the 20 fixed scenarios of the shipped-policy
 rostest: the success count on the search set never falls from round to round, the written policy gives
-the last count when evaluated again, every change is the greedy action of its state there, and bad
+the last count when evaluated again, every change is the greedy action of its state there; started
+from the baseline's actions, a baseline path that is a function of the state is replayed; and bad
 input is refused with a message. (ctest: test_policy_search; YAMABICO_EVALUATE names the evaluator.)"""
 import json
 import os
@@ -65,6 +66,75 @@ class PolicySearch(unittest.TestCase):
             self.assertNotIn(action, ("Bw/Bw", "Bw/St", "St/Bw"), "a masked action was chosen")
 
 
+def one_scenario(d, index):
+    """A scenario file holding scenario `index` of the rostest's 20."""
+    import yaml
+    with open(SCENARIOS) as f:
+        scenarios = yaml.safe_load(f)
+    path = os.path.join(d, "one_%d.yaml" % index)
+    with open(path, "w") as f:
+        yaml.safe_dump([scenarios[index]], f)
+    return path
+
+
+def outcome(policy, scenarios, *extra):
+    ev = subprocess.run([EVALUATE, "--scenarios", scenarios, "--policy", policy, "--verbose"] + list(extra),
+                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=300)
+    if ev.returncode != 0:
+        raise AssertionError(ev.stderr)
+    first = json.loads(ev.stdout.splitlines()[0])
+    return first["outcome"], first["steps"]
+
+
+def table_rows(policy):
+    with open(os.path.join(policy, "q_table.txt")) as f:
+        lines = f.read().split("\n")
+    return [[float(v) for v in r.split()] for r in lines[lines.index("values") + 1:] if r and r != "end"]
+
+
+class BaselineStart(unittest.TestCase):
+    def test_a_baseline_that_is_a_function_of_the_state_is_replayed(self):
+        # Scenario 3: the baseline reaches the target taking one action in each state it passes
+        # through; its projection, deciding every period, drives the same path: the same outcome
+        # after the same number of periods.
+        with tempfile.TemporaryDirectory() as d:
+            scen, out = one_scenario(d, 3), os.path.join(d, "proj")
+            p = search("--policy", SHIPPED, "--scenarios", scen, "--out", out, "--start", "baseline",
+                       "--rounds", "0", "--per-period", "--min-periods", "1")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            r = json.loads(p.stdout.strip().splitlines()[-1])
+            start = r["start"]
+            self.assertEqual((start["kind"], start["baseline_successes"]), ("baseline", 1))
+            self.assertEqual(start["states_with_several_actions"], 0)
+            self.assertGreater(start["states_changed"], 0)
+            self.assertTrue(r["per_period"])
+            self.assertEqual(r["successes_per_round"], [1])
+            self.assertEqual(outcome(out, scen), outcome(SHIPPED, scen, "--controller", "baseline"))
+            self.assertEqual(outcome(out, scen), ("success", 33))
+            with open(os.path.join(out, "config.yaml")) as f:
+                config = f.read()
+            self.assertIn("repeat_until_change: false", config)
+            self.assertNotIn("repeat_until_change: true", config)
+            # the states the baseline did not decide in keep the shipped values (up to the tie order)
+            shipped, proj = table_rows(SHIPPED), table_rows(out)
+            self.assertEqual(len(shipped), len(proj))
+            differing = sum(1 for a, b in zip(shipped, proj) if any(abs(x - y) > 1e-9 for x, y in zip(a, b)))
+            self.assertEqual(differing, start["states_changed"])
+
+    def test_a_state_with_several_actions_keeps_one(self):
+        # Scenario 13: the baseline's counters make it act differently in 9 of the states it passes
+        # through; one table action per state cannot replay it, and the start table says so.
+        with tempfile.TemporaryDirectory() as d:
+            scen, out = one_scenario(d, 13), os.path.join(d, "proj")
+            p = search("--policy", SHIPPED, "--scenarios", scen, "--out", out, "--start", "baseline",
+                       "--rounds", "0", "--per-period", "--min-periods", "1")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            start = json.loads(p.stdout.strip().splitlines()[-1])["start"]
+            self.assertGreater(start["states_with_several_actions"], 0)
+            self.assertEqual(start["states_used"], start["states_decided_in"])
+            self.assertNotEqual(outcome(out, scen), outcome(SHIPPED, scen, "--controller", "baseline"))
+
+
 class Refused(unittest.TestCase):
     def test_missing_policy_and_empty_scenarios(self):
         with tempfile.TemporaryDirectory() as d:
@@ -77,6 +147,10 @@ class Refused(unittest.TestCase):
             p = search("--policy", SHIPPED, "--scenarios", empty, "--out", os.path.join(d, "o"))
             self.assertEqual(p.returncode, 1)
             self.assertIn("holds no scenarios", p.stderr)
+            self.assertFalse(os.path.exists(os.path.join(d, "o")))
+            p = search("--policy", SHIPPED, "--scenarios", SCENARIOS, "--out", os.path.join(d, "o"), "--rounds", "-1")
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("--rounds must be at least 0", p.stderr)
             self.assertFalse(os.path.exists(os.path.join(d, "o")))
 
     def test_the_tables_own_config(self):
