@@ -1,7 +1,8 @@
 <!-- target_tracker: the yellow-blob tracker (camera image -> target observation and vision state).
      Loads config/tracker.yaml into the node's private namespace; `config` overrides it with another
      file, `nodelet_manager` runs it as a nodelet in that manager instead of as a node; `respawn`
-     restarts it when it dies (an including launch file turns it on). -->
+     restarts it when it dies, `required` ends the whole launch when it dies (an including launch file
+     turns one of them on). -->
 <launch>
   <arg name="config" default="$(find yamabico_rl)/config/tracker.yaml" doc="the tracker's parameters (colour box, blob, vision-state thresholds)"/>
   <arg name="image" default="camera/image_raw" doc="the camera image topic to track on"/>
