@@ -93,16 +93,20 @@ def table_rows(policy):
 
 
 class BaselineStart(unittest.TestCase):
+    def project(self, d, index):
+        """The baseline's table on scenario `index` alone, deciding every period: (scenarios, policy, JSON)."""
+        scen, out = one_scenario(d, index), os.path.join(d, "proj")
+        p = search("--policy", SHIPPED, "--scenarios", scen, "--out", out, "--start", "baseline",
+                   "--rounds", "0", "--per-period", "--min-periods", "1")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return scen, out, json.loads(p.stdout.strip().splitlines()[-1])
+
     def test_a_baseline_that_is_a_function_of_the_state_is_replayed(self):
         # Scenario 3: the baseline reaches the target taking one action in each state it passes
         # through; its projection, deciding every period, drives the same path: the same outcome
         # after the same number of periods.
         with tempfile.TemporaryDirectory() as d:
-            scen, out = one_scenario(d, 3), os.path.join(d, "proj")
-            p = search("--policy", SHIPPED, "--scenarios", scen, "--out", out, "--start", "baseline",
-                       "--rounds", "0", "--per-period", "--min-periods", "1")
-            self.assertEqual(p.returncode, 0, p.stderr)
-            r = json.loads(p.stdout.strip().splitlines()[-1])
+            scen, out, r = self.project(d, 3)
             start = r["start"]
             self.assertEqual((start["kind"], start["baseline_successes"]), ("baseline", 1))
             self.assertEqual(start["states_with_several_actions"], 0)
@@ -125,11 +129,8 @@ class BaselineStart(unittest.TestCase):
         # Scenario 13: the baseline's counters make it act differently in 9 of the states it passes
         # through; one table action per state cannot replay it, and the start table says so.
         with tempfile.TemporaryDirectory() as d:
-            scen, out = one_scenario(d, 13), os.path.join(d, "proj")
-            p = search("--policy", SHIPPED, "--scenarios", scen, "--out", out, "--start", "baseline",
-                       "--rounds", "0", "--per-period", "--min-periods", "1")
-            self.assertEqual(p.returncode, 0, p.stderr)
-            start = json.loads(p.stdout.strip().splitlines()[-1])["start"]
+            scen, out, r = self.project(d, 13)
+            start = r["start"]
             self.assertGreater(start["states_with_several_actions"], 0)
             self.assertEqual(start["states_used"], start["states_decided_in"])
             self.assertNotEqual(outcome(out, scen), outcome(SHIPPED, scen, "--controller", "baseline"))
