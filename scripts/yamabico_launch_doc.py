@@ -41,12 +41,11 @@ def describe(path):
     """(description, [(name, default or None, doc)]) of one launch file; raises LaunchDocError."""
     name = os.path.basename(path)
     try:
-        parser = ET.XMLParser(target=ET.TreeBuilder(insert_comments=True))
-        root = ET.parse(path, parser=parser).getroot()
-    except (ET.ParseError, OSError) as e:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        root = ET.fromstring(text)
+    except (ET.ParseError, OSError, UnicodeDecodeError) as e:
         raise LaunchDocError("%s: %s" % (name, e))
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
     start = text.find("<!--")
     if start < 0 or start > text.find("<launch"):
         raise LaunchDocError("%s: no comment before <launch> describing the file" % name)
