@@ -17,6 +17,8 @@ SCRIPT = os.path.join(ROOT, "scripts", "yamabico_policy_search")
 SHIPPED = os.path.join(ROOT, "config", "policies", "default")
 SCENARIOS = os.path.join(ROOT, "test", "data", "shipped_policy_scenarios.yaml")
 EVALUATE = os.environ.get("YAMABICO_EVALUATE", "")
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from yamabico_policy_dir import read_table  # noqa: E402  the checked reader, as the tools read a policy
 NAMES = ["Bw/Bw", "Bw/St", "Bw/Fw", "St/Bw", "St/St", "St/Fw", "Fw/Bw", "Fw/St", "Fw/Fw"]
 
 
@@ -56,12 +58,10 @@ class PolicySearch(unittest.TestCase):
             changes = json.load(f)
         self.assertTrue(changes)
         self.assertLessEqual(len(changes), 2 * 2)
-        with open(os.path.join(self.out, "q_table.txt")) as f:
-            lines = f.read().split("\n")
-        rows = lines[lines.index("values") + 1:]
+        rows = read_table(self.out).rows()
         last = {c["state"]: c["action"] for c in changes}
         for state, action in last.items():
-            q = [float(v) for v in rows[state].split()]
+            q = rows[state]
             self.assertEqual(NAMES[q.index(max(q))], action, "state %d" % state)
             self.assertNotIn(action, ("Bw/Bw", "Bw/St", "St/Bw"), "a masked action was chosen")
 
@@ -84,12 +84,6 @@ def outcome(policy, scenarios, *extra):
         raise AssertionError(ev.stderr)
     first = json.loads(ev.stdout.splitlines()[0])
     return first["outcome"], first["steps"]
-
-
-def table_rows(policy):
-    with open(os.path.join(policy, "q_table.txt")) as f:
-        lines = f.read().split("\n")
-    return [[float(v) for v in r.split()] for r in lines[lines.index("values") + 1:] if r and r != "end"]
 
 
 class BaselineStart(unittest.TestCase):
@@ -120,7 +114,7 @@ class BaselineStart(unittest.TestCase):
             self.assertIn("repeat_until_change: false", config)
             self.assertNotIn("repeat_until_change: true", config)
             # the states the baseline did not decide in keep the shipped values (up to the tie order)
-            shipped, proj = table_rows(SHIPPED), table_rows(out)
+            shipped, proj = read_table(SHIPPED).rows(), read_table(out).rows()
             self.assertEqual(len(shipped), len(proj))
             differing = sum(1 for a, b in zip(shipped, proj) if any(abs(x - y) > 1e-9 for x, y in zip(a, b)))
             self.assertEqual(differing, start["states_changed"])
