@@ -68,6 +68,14 @@ class LinkTest : public ::testing::Test {
     return cond();
   }
   bool connected() { return host_->state() == LinkState::kConnected; }
+  /** Sends (left, right) [mm/s] now and runs both sides until the emulated motors show `levels`. */
+  bool drive(int16_t left, int16_t right, const sim::WheelLevels& levels) {
+    WheelCmd c;
+    c.left_mm_s = left;
+    c.right_mm_s = right;
+    host_->setCommand(c, Clock::now());
+    return runUntil([&] { return motors_ == levels; }, 1.0);
+  }
 
   std::string link_;
   EmulatorConfig emu_cfg_;
@@ -104,12 +112,10 @@ TEST_F(LinkTest, CommandsDriveTheWheelsAndTheHostWatchdogStopsThem) {
   host_cfg_.cmd_timeout = 0.3;
   start();
   ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0)) << host_->lastError();
-  WheelCmd fwd;
-  fwd.left_mm_s = fwd.right_mm_s = 200;
-  host_->setCommand(fwd, Clock::now());
-  ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{1, 1}; }, 1.0));
+  ASSERT_TRUE(drive(200, 200, {1, 1}));
   const auto last_cmd = Clock::now();
-  host_->setCommand(fwd, last_cmd);
+  const WheelCmd again = host_->command();  // the same 200 mm/s, sent once more
+  host_->setCommand(again, last_cmd);
   // The encoders count forward.
   const int32_t ticks0 = last_odom_.left_ticks;
   ASSERT_TRUE(runUntil([&] { return last_odom_.left_ticks > ticks0 + 100; }, 1.0));
@@ -125,11 +131,7 @@ TEST_F(LinkTest, CommandsDriveTheWheelsAndTheHostWatchdogStopsThem) {
 TEST_F(LinkTest, BaseWatchdogStopsTheMotorsWhenTheHostGoesQuiet) {
   start();
   ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0));
-  WheelCmd turn;
-  turn.left_mm_s = -200;
-  turn.right_mm_s = 200;
-  host_->setCommand(turn, Clock::now());
-  ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{-1, 1}; }, 1.0));
+  ASSERT_TRUE(drive(-200, 200, {-1, 1}));
   const auto quiet = Clock::now();  // the host process hangs from here on
   ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{0, 0}; }, 2.0, false));
   const double after = std::chrono::duration<double>(motors_changed_ - quiet).count();
@@ -186,10 +188,7 @@ TEST_F(LinkTest, SilenceLosesTheLinkAndItComesBack) {
 TEST_F(LinkTest, DisconnectIsReportedAndRecoveredWhenThePortReturns) {
   start();
   ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0));
-  WheelCmd fwd;
-  fwd.left_mm_s = fwd.right_mm_s = 200;
-  host_->setCommand(fwd, Clock::now());
-  ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{1, 1}; }, 1.0));
+  ASSERT_TRUE(drive(200, 200, {1, 1}));
   emu_->close();  // the device vanishes: the emulated motors stop with it
   EXPECT_EQ(motors_, (sim::WheelLevels{0, 0}));
   ASSERT_TRUE(runUntil([&] { return host_->state() == LinkState::kClosed; }, 1.0));
@@ -200,8 +199,7 @@ TEST_F(LinkTest, DisconnectIsReportedAndRecoveredWhenThePortReturns) {
   ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0)) << host_->lastError();
   EXPECT_EQ(host_->stats().link_losses, 1u);
   // A fresh command drives again after the reconnect.
-  host_->setCommand(fwd, Clock::now());
-  ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{1, 1}; }, 1.0));
+  ASSERT_TRUE(drive(200, 200, {1, 1}));
 }
 
 TEST_F(LinkTest, RefusedFramesGetErrors) {
@@ -218,10 +216,7 @@ TEST_F(LinkTest, RefusedFramesGetErrors) {
 TEST_F(LinkTest, ShutdownSendsStop) {
   start();
   ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0));
-  WheelCmd fwd;
-  fwd.left_mm_s = fwd.right_mm_s = 200;
-  host_->setCommand(fwd, Clock::now());
-  ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{1, 1}; }, 1.0));
+  ASSERT_TRUE(drive(200, 200, {1, 1}));
   host_->shutdown();
   ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{0, 0}; }, 0.1, false));
   EXPECT_FALSE(emu_->watchdogStopped());  // the stop frame, not the watchdog

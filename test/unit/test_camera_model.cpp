@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <random>
 #include <stdexcept>
 
@@ -25,6 +26,18 @@ struct Blob {
 };
 
 // Pixels of exactly one of the given colours (noise-free renders only).
+/** First and last row of column `col` painted `color`; first is -1 when none is. */
+std::pair<int, int> rowSpan(const cv::Mat& img, int col, const cv::Vec3b& color) {
+  int first = -1, last = -1;
+  for (int row = 0; row < img.rows; ++row) {
+    if (img.at<cv::Vec3b>(row, col) == color) {
+      if (first < 0) first = row;
+      last = row;
+    }
+  }
+  return {first, last};
+}
+
 Blob blobOf(const cv::Mat& img, const cv::Vec3b& a, const cv::Vec3b& b) {
   Blob out;
   for (int r = 0; r < img.rows; ++r) {
@@ -141,13 +154,7 @@ TEST_F(CameraModelTest, TargetStraightAheadIsCentred) {
   // At the centre column the target spans from its front top point to its front bottom point.
   const Projection top = cam.project(robot, tx - r, 1.5, field.target_height);
   const Projection bottom = cam.project(robot, tx - r, 1.5, 0.0);
-  int first = -1, last = -1;
-  for (int row = 0; row < img.rows; ++row) {
-    if (img.at<cv::Vec3b>(row, 80) == colors.target) {
-      if (first < 0) first = row;
-      last = row;
-    }
-  }
+  const auto [first, last] = rowSpan(img, 80, colors.target);
   ASSERT_GE(first, 0);
   EXPECT_NEAR(first + 0.5, top.v, 1.0);
   EXPECT_NEAR(last + 0.5, bottom.v, 1.0);
@@ -294,13 +301,7 @@ TEST_F(CameraModelTest, FloorBelowWallsBelowSky) {
   // The wall's bottom edge is where the floor point at the wall projects.
   const Projection foot = cam.project({1.5, 1.5, 0.0}, field.size, 1.5, 0.0);
   const Projection head = cam.project({1.5, 1.5, 0.0}, field.size, 1.5, field.wall_height);
-  int first = -1, last = -1;
-  for (int r = 0; r < img.rows; ++r) {
-    if (img.at<cv::Vec3b>(r, 80) == colors.wall_side) {
-      if (first < 0) first = r;
-      last = r;
-    }
-  }
+  const auto [first, last] = rowSpan(img, 80, colors.wall_side);
   ASSERT_GE(first, 0);
   EXPECT_NEAR(first + 0.5, head.v, 1.0);
   EXPECT_NEAR(last + 0.5, foot.v, 1.0);
