@@ -20,3 +20,6 @@ install(TARGETS yamabico_ros_common yamabico_sim_ros
 yamabico_install_programs(yamabico_sim yamabico_explorer)
 
 catkin_install_python(PROGRAMS scripts/make_urdf.py scripts/yamabico_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# The planar orientation shared by the simulator, the emulator and the base driver (header-only).
+yamabico_add_gtest(test_yaw test/unit/test_yaw.cpp)

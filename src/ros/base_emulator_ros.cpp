@@ -16,20 +16,10 @@
 #include "yamabico_rl/ros/conversions.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/ros_params.h"
+#include "yamabico_rl/ros/yaw.h"
 
 namespace yamabico_rl {
 namespace {
-
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(yaw / 2);
-  q.w = std::cos(yaw / 2);
-  return q;
-}
-
-double yawOf(const geometry_msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
 
 /** The node's, the emulated base's and the simulator's parameters, read and checked together. */
 struct AllParams {

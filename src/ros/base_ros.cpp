@@ -11,16 +11,10 @@
 #include "yamabico_rl/common/params.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/ros_params.h"
+#include "yamabico_rl/ros/yaw.h"
 
 namespace yamabico_rl {
 namespace {
-
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(yaw / 2);
-  q.w = std::cos(yaw / 2);
-  return q;
-}
 
 std::string flagNames(uint16_t f) {
   static const char* names[] = {"MOTORS_ON", "WATCHDOG", "ESTOP", "SONAR_FAULT",

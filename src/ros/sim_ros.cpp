@@ -18,19 +18,13 @@
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
+#include "yamabico_rl/ros/yaw.h"
 
 namespace yamabico_rl {
 namespace {
 
 // Lockstep clock starts here rather than at 0, which ROS treats as "no time".
 const ros::Time kLockstepEpoch(1.0);
-
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(yaw / 2);
-  q.w = std::cos(yaw / 2);
-  return q;
-}
 
 /** The node's own parameters and the simulator's, read and checked together. */
 struct NodeAndSimParams {

@@ -68,12 +68,15 @@ class LinkTest : public ::testing::Test {
     return cond();
   }
   bool connected() { return host_->state() == LinkState::kConnected; }
+  static WheelCmd wheels(int16_t left_mm_s, int16_t right_mm_s) {
+    WheelCmd c;
+    c.left_mm_s = left_mm_s;
+    c.right_mm_s = right_mm_s;
+    return c;
+  }
   /** Sends (left, right) [mm/s] now and runs both sides until the emulated motors show `levels`. */
   bool drive(int16_t left, int16_t right, const sim::WheelLevels& levels) {
-    WheelCmd c;
-    c.left_mm_s = left;
-    c.right_mm_s = right;
-    host_->setCommand(c, Clock::now());
+    host_->setCommand(wheels(left, right), Clock::now());
     return runUntil([&] { return motors_ == levels; }, 1.0);
   }
 
@@ -114,8 +117,7 @@ TEST_F(LinkTest, CommandsDriveTheWheelsAndTheHostWatchdogStopsThem) {
   ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0)) << host_->lastError();
   ASSERT_TRUE(drive(200, 200, {1, 1}));
   const auto last_cmd = Clock::now();
-  const WheelCmd again = host_->command();  // the same 200 mm/s, sent once more
-  host_->setCommand(again, last_cmd);
+  host_->setCommand(wheels(200, 200), last_cmd);
   // The encoders count forward.
   const int32_t ticks0 = last_odom_.left_ticks;
   ASSERT_TRUE(runUntil([&] { return last_odom_.left_ticks > ticks0 + 100; }, 1.0));
@@ -205,9 +207,7 @@ TEST_F(LinkTest, DisconnectIsReportedAndRecoveredWhenThePortReturns) {
 TEST_F(LinkTest, RefusedFramesGetErrors) {
   start();
   ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0));
-  WheelCmd tooFast;
-  tooFast.left_mm_s = 900;  // above the base's 500 mm/s: the host clamps it
-  host_->setCommand(tooFast, Clock::now());
+  host_->setCommand(wheels(900, 0), Clock::now());  // above the base's 500 mm/s: the host clamps it
   ASSERT_TRUE(runUntil([&] { return host_->stats().clamped >= 1; }, 1.0));
   EXPECT_EQ(host_->command().left_mm_s, 500);
   EXPECT_EQ(emu_->stats().errors_sent, 0u);

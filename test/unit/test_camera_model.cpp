@@ -199,6 +199,21 @@ TEST_F(CameraModelTest, TargetBehindTheCameraIsNotDrawn) {
 struct OcclusionImages {
   cv::Mat both, target_only, obstacle_only;
 };
+/** Pixels of the target alone that the obstacle alone also paints, and those the scene does not show yellow. */
+struct BehindCounts {
+  int covered = 0, blue_over_target = 0;
+};
+BehindCounts countBehind(const OcclusionImages& im, const cv::Vec3b& target, const cv::Vec3b& obstacle) {
+  BehindCounts n;
+  for (int r = 0; r < im.both.rows; ++r) {
+    for (int c = 0; c < im.both.cols; ++c) {
+      if (im.target_only.at<cv::Vec3b>(r, c) != target) continue;
+      if (im.obstacle_only.at<cv::Vec3b>(r, c) == obstacle) ++n.covered;
+      if (im.both.at<cv::Vec3b>(r, c) != target) ++n.blue_over_target;
+    }
+  }
+  return n;
+}
 OcclusionImages renderOcclusion(const CameraModel& cam, Scenario s, const Pose2D& robot) {
   OcclusionImages out;
   cam.render(s, robot, out.both);
@@ -248,14 +263,7 @@ TEST_F(CameraModelTest, ObstacleBehindTheTargetNeverPaintsOverIt) {
   Scenario s = scene(1.4, 1.5);
   s.obstacle = box(2.3, 1.85, 0.5, 0.5, 0.3);
   const OcclusionImages im = renderOcclusion(cam, s, robot);
-  int covered = 0, blue_over_target = 0;
-  for (int r = 0; r < im.both.rows; ++r) {
-    for (int c = 0; c < im.both.cols; ++c) {
-      if (im.target_only.at<cv::Vec3b>(r, c) != colors.target) continue;
-      if (im.obstacle_only.at<cv::Vec3b>(r, c) == colors.obstacle) ++covered;
-      if (im.both.at<cv::Vec3b>(r, c) != colors.target) ++blue_over_target;
-    }
-  }
+  const auto [covered, blue_over_target] = countBehind(im, colors.target, colors.obstacle);
   EXPECT_GT(covered, 50);  // the two silhouettes overlap, so the order matters
   EXPECT_EQ(blue_over_target, 0);
   EXPECT_GT(blue(im.both).count, 0);
@@ -276,14 +284,7 @@ TEST_F(CameraModelTest, OrderComesFromASeparatingLineNotFromDistance) {
 
   const OcclusionImages im = renderOcclusion(cam, s, robot);
   save("camera_plate.png", im.both);
-  int covered = 0, blue_over_target = 0;
-  for (int r = 0; r < im.both.rows; ++r) {
-    for (int c = 0; c < im.both.cols; ++c) {
-      if (im.target_only.at<cv::Vec3b>(r, c) != colors.target) continue;
-      if (im.obstacle_only.at<cv::Vec3b>(r, c) == colors.obstacle) ++covered;
-      if (im.both.at<cv::Vec3b>(r, c) != colors.target) ++blue_over_target;
-    }
-  }
+  const auto [covered, blue_over_target] = countBehind(im, colors.target, colors.obstacle);
   EXPECT_GT(covered, 50);
   EXPECT_EQ(blue_over_target, 0);
 }
