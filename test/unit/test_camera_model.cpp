@@ -25,7 +25,6 @@ struct Blob {
   double u = 0, v = 0;  // centroid of the pixel centres [px]
 };
 
-// Pixels of exactly one of the given colours (noise-free renders only).
 /** First and last row of column `col` painted `color`; first is -1 when none is. */
 std::pair<int, int> rowSpan(const cv::Mat& img, int col, const cv::Vec3b& color) {
   int first = -1, last = -1;
@@ -38,6 +37,7 @@ std::pair<int, int> rowSpan(const cv::Mat& img, int col, const cv::Vec3b& color)
   return {first, last};
 }
 
+// Pixels of exactly one of the given colours (noise-free renders only).
 Blob blobOf(const cv::Mat& img, const cv::Vec3b& a, const cv::Vec3b& b) {
   Blob out;
   for (int r = 0; r < img.rows; ++r) {
