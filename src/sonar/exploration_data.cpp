@@ -47,7 +47,8 @@ std::string formatDouble(double v) {
 
 }  // namespace
 
-SampleMatrix readSonarCsv(const std::string& path) {
+SampleMatrix readSonarCsv(const std::string& path, bool* cut_short) {
+  if (cut_short) *cut_short = false;
   std::ifstream in(path);
   if (!in) throw DataError("data '" + path + "': cannot open the file (does it exist?)");
   std::string line;
@@ -82,18 +83,28 @@ SampleMatrix readSonarCsv(const std::string& path) {
   while (std::getline(in, line)) {
     ++line_no;
     if (trim(line).empty()) continue;
+    // getline sets eof when the file ends without a newline: a recording cut short mid-row.
+    const bool unterminated = in.eof();
     const auto fields = splitCsv(line);
-    if (fields.size() != width)
-      throw DataError("data '" + path + "': line " + std::to_string(line_no) + " has " +
-                      std::to_string(fields.size()) + " fields, the header has " + std::to_string(width));
-    for (int i = 0; i < kFrontSonars; ++i) {
-      double v;
-      const std::string& f = fields[static_cast<std::size_t>(columns[i])];
-      if (!parseValue(f, v))
-        throw DataError("data '" + path + "': line " + std::to_string(line_no) + ", column d" + std::to_string(i) +
-                        ": '" + f + "' is not a number");
-      values.push_back(v);
+    std::string error;
+    double row[kFrontSonars];
+    if (fields.size() != width) {
+      error = "line " + std::to_string(line_no) + " has " + std::to_string(fields.size()) + " fields, the header has " +
+              std::to_string(width);
+    } else {
+      for (int i = 0; i < kFrontSonars && error.empty(); ++i) {
+        const std::string& f = fields[static_cast<std::size_t>(columns[i])];
+        if (!parseValue(f, row[i])) error = "line " + std::to_string(line_no) + ", column d" + std::to_string(i) + ": '" + f + "' is not a number";
+      }
     }
+    if (!error.empty()) {
+      if (unterminated && cut_short) {
+        *cut_short = true;
+        break;
+      }
+      throw DataError("data '" + path + "': " + error + (unterminated ? " (the last line, without a newline: cut short?)" : ""));
+    }
+    values.insert(values.end(), row, row + kFrontSonars);
     ++rows;
   }
   if (in.bad()) throw DataError("data '" + path + "': read error");

@@ -152,7 +152,11 @@ int train(const cli::Args& args) {
     }
   } else {
     if (args.has("topic")) throw cli::UsageError("--topic only applies to a .bag file");
-    ranges = readSonarCsv(data);
+    bool cut_short = false;
+    ranges = readSonarCsv(data, &cut_short);
+    if (cut_short)
+      std::cerr << "som train: the last line of '" << data
+                << "' is an incomplete row without a newline (a recording cut short?): left out\n";
   }
   cfg.grid.max_range = args.number("max-range", cfg.grid.max_range);
   cfg.check();

@@ -290,4 +290,30 @@ TEST(ExplorationCsv, RefusesMalformedFilesWithTheLine) {
   EXPECT_NE(err("").find("empty"), std::string::npos);
   EXPECT_NE(err("a,b,c\n1,2,3\n").find("no columns d0 .. d6"), std::string::npos);
   EXPECT_THROW(readSonarCsv(dir.file("none.csv")), DataError);
+  EXPECT_NE(err("d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3").find("line 3 has 3 fields, the header has 7 (the last line, "
+                                                                   "without a newline: cut short?)"),
+            std::string::npos);
+}
+
+TEST(ExplorationCsv, LeavesOutARowCutShortAtTheEndWhenAsked) {
+  TempDir dir;
+  const std::string path = dir.file("cut.csv");
+  bool cut = true;
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3");  // killed mid-row
+  SampleMatrix m = readSonarCsv(path, &cut);
+  EXPECT_TRUE(cut);
+  ASSERT_EQ(m.rows(), 1);
+  EXPECT_EQ(m(0, 6), 7.0);
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3,4,5,6,0.");  // cut inside the last number
+  m = readSonarCsv(path, &cut);
+  EXPECT_FALSE(cut) << "a cut inside the last number still parses ('0.'): one row, kept";
+  EXPECT_EQ(m.rows(), 2);
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3,4,5,6,7");  // complete, no final newline
+  m = readSonarCsv(path, &cut);
+  EXPECT_FALSE(cut);
+  EXPECT_EQ(m.rows(), 2);
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3\n1,2,3,4,5,6,7\n");  // a short row inside is still an error
+  EXPECT_THROW(readSonarCsv(path, &cut), DataError);
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3\n");  // a short last row with its newline too
+  EXPECT_THROW(readSonarCsv(path, &cut), DataError);
 }
