@@ -8,6 +8,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_lockstep ${catkin_LIBRARIES})
   add_dependencies(test_lockstep ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_sim)
   add_rostest(test/ros/sim_hz.test DEPENDENCIES yamabico_sim)
+  add_rostest(test/ros/explorer.test DEPENDENCIES yamabico_explorer)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
