@@ -83,8 +83,14 @@ SampleMatrix readSonarCsv(const std::string& path, bool* cut_short) {
   while (std::getline(in, line)) {
     ++line_no;
     if (trim(line).empty()) continue;
-    // getline sets eof when the file ends without a newline: a recording cut short mid-row.
+    // getline sets eof when the file ends without a newline: a recording cut short mid-row. A cut
+    // inside the last number can still parse ("0.", "4.9"), so with cut_short the line is left out
+    // whether or not it parses.
     const bool unterminated = in.eof();
+    if (unterminated && cut_short) {
+      *cut_short = true;
+      break;
+    }
     const auto fields = splitCsv(line);
     std::string error;
     double row[kFrontSonars];
@@ -98,10 +104,6 @@ SampleMatrix readSonarCsv(const std::string& path, bool* cut_short) {
       }
     }
     if (!error.empty()) {
-      if (unterminated && cut_short) {
-        *cut_short = true;
-        break;
-      }
       throw DataError("data '" + path + "': " + error + (unterminated ? " (the last line, without a newline: cut short?)" : ""));
     }
     values.insert(values.end(), row, row + kFrontSonars);

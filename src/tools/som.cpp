@@ -156,7 +156,7 @@ int train(const cli::Args& args) {
     ranges = readSonarCsv(data, &cut_short);
     if (cut_short)
       std::cerr << "som train: the last line of '" << data
-                << "' is an incomplete row without a newline (a recording cut short?): left out\n";
+                << "' ends without a newline, as a recording cut short mid-row does: that row is left out\n";
   }
   cfg.grid.max_range = args.number("max-range", cfg.grid.max_range);
   cfg.check();

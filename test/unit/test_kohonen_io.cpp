@@ -304,11 +304,15 @@ TEST(ExplorationCsv, LeavesOutARowCutShortAtTheEndWhenAsked) {
   EXPECT_TRUE(cut);
   ASSERT_EQ(m.rows(), 1);
   EXPECT_EQ(m(0, 6), 7.0);
-  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3,4,5,6,0.");  // cut inside the last number
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3,4,5,6,0.");  // cut inside 0.5: it would parse, as 0
   m = readSonarCsv(path, &cut);
-  EXPECT_FALSE(cut) << "a cut inside the last number still parses ('0.'): one row, kept";
-  EXPECT_EQ(m.rows(), 2);
-  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3,4,5,6,7");  // complete, no final newline
+  EXPECT_TRUE(cut);
+  EXPECT_EQ(m.rows(), 1);
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3,4,5,6,0.");  // without the flag: read as it is
+  m = readSonarCsv(path);
+  ASSERT_EQ(m.rows(), 2);
+  EXPECT_EQ(m(1, 6), 0.0);
+  writeRaw(path, "d0,d1,d2,d3,d4,d5,d6\n1,2,3,4,5,6,7\n1,2,3,4,5,6,7\n");  // complete
   m = readSonarCsv(path, &cut);
   EXPECT_FALSE(cut);
   EXPECT_EQ(m.rows(), 2);

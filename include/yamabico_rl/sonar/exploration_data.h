@@ -27,9 +27,10 @@ class DataError : public std::runtime_error {
 /**
  * @brief Reads the ranges [m] of a CSV file, one row per step, 7 columns. Throws DataError naming
  * the line.
- * @param cut_short  when given, a malformed last line that ends the file without a newline (a
- *                   recording cut short mid-row, e.g. by a power loss) is left out and *cut_short
- *                   set true; when null, that line is an error like any other
+ * @param cut_short  when given, a last line that ends the file without a newline (a recording cut
+ *                   short mid-row, e.g. by a power loss; a cut inside a number may still parse) is
+ *                   left out and *cut_short set true; when null, that line is read like any other
+ *                   (an error if malformed)
  */
 SampleMatrix readSonarCsv(const std::string& path, bool* cut_short = nullptr);
 /** @brief Writes ranges [m] (7 columns) as CSV with the header d0,...,d6, atomically. Throws DataError. */
