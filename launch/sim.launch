@@ -65,7 +65,7 @@
   </include>
 
   <node unless="$(arg with_policy)" pkg="yamabico_rl" type="yamabico_explorer" name="yamabico_explorer" output="screen"
-        respawn="$(arg respawn)" required="$(eval not arg('respawn'))">
+        respawn="$(arg respawn)" respawn_delay="1" required="$(eval not arg('respawn'))">
     <rosparam command="load" file="$(find yamabico_rl)/config/explorer.yaml"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="lockstep" value="$(arg lockstep)"/>

@@ -3,11 +3,13 @@
 // Real-time mode: one command per control period on a timer. Lockstep mode (~lockstep): one command
 // per sonar message, so the simulator advances exactly as fast as this node answers.
 // The recording is written one whole row at a time and flushed, so a node killed mid-run leaves a
-// file of complete rows. A failed write (disk full, a file size limit) stops the node with status 1
-// and a message naming the file and the rows in it; the file is cut back to the last complete row
-// (a write can be partial). Health on /diagnostics.
+// file of complete rows. A failed write (disk full, an I/O error) stops the node with status 1 and
+// a message naming the file and the rows in it; the file is cut back to the last complete row (a
+// write can be partial). An existing recording of the same sonars is continued, never emptied: a
+// node respawned by roslaunch goes on where it stopped. Health on /diagnostics.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
+#include <vector>
 
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/SonarArray.h"
@@ -50,14 +53,7 @@ class Explorer {
   Explorer(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : explorer_(cfg_.explorer, 1), updater_(nh, nh_priv) {
     yamabico_rl::ros_params::load(nh_priv, cfg_);
     explorer_ = yamabico_rl::sim::RandomExplorer(cfg_.explorer, static_cast<uint64_t>(cfg_.seed));
-    if (!cfg_.record_csv.empty()) {
-      csv_.open(cfg_.record_csv);
-      if (!csv_) throw std::runtime_error("cannot write '" + cfg_.record_csv + "': " + std::strerror(errno));
-      std::string header;
-      for (int i = 0; i < cfg_.front_sonars; ++i) header += (i ? ",d" : "d") + std::to_string(i);
-      if (!writeRow(header + "\n")) throw std::runtime_error("cannot write '" + cfg_.record_csv + "': " + std::strerror(errno));
-      ROS_INFO("yamabico_explorer: recording the %d front sonar ranges to %s", cfg_.front_sonars, cfg_.record_csv.c_str());
-    }
+    if (!cfg_.record_csv.empty()) openRecording();
     updater_.setHardwareID("yamabico_explorer");
     updater_.add("explorer", this, &Explorer::diagnose);
     diag_timer_ = nh.createWallTimer(ros::WallDuration(std::max(0.05, updater_.getPeriod())),
@@ -72,10 +68,79 @@ class Explorer {
   int exitStatus() const { return failed_ ? 1 : 0; }
 
  private:
-  // One whole row per write, flushed: the file holds complete rows whenever the node dies.
-  bool writeRow(const std::string& row) {
+  static std::string errorText(int err) { return err ? std::strerror(err) : "unknown error"; }
+
+  // A new file gets the header. An existing one (a respawned node, or a recording resumed) must be
+  // a recording of the same sonars; it is continued after its last complete row, never emptied.
+  void openRecording() {
+    const std::string& path = cfg_.record_csv;
+    std::string header;
+    for (int i = 0; i < cfg_.front_sonars; ++i) header += (i ? ",d" : "d") + std::to_string(i);
+    std::uint64_t size = 0, last_newline = 0, newlines = 0;
+    std::string first_line;
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {  // (not a device such as /dev/full)
+      std::ifstream in(path, std::ios::binary);
+      std::vector<char> buf(1 << 16);
+      for (;;) {
+        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+        if (in.gcount() <= 0) break;
+        for (std::streamsize i = 0; i < in.gcount(); ++i) {
+          if (buf[i] == '\n') {
+            ++newlines;
+            last_newline = size + static_cast<std::uint64_t>(i) + 1;
+          } else if (newlines == 0 && first_line.size() < 4096) {
+            first_line += buf[i];
+          }
+        }
+        size += static_cast<std::uint64_t>(in.gcount());
+      }
+      if (size != static_cast<std::uint64_t>(st.st_size))
+        throw std::runtime_error("record_csv '" + path + "' exists but cannot be read (" +
+                                 std::to_string(size) + " of " + std::to_string(st.st_size) +
+                                 " bytes): it is not emptied; name another file");
+    }
+    if (!first_line.empty() && first_line.back() == '\r') first_line.pop_back();
+    if (size > 0) {
+      if (newlines == 0 || first_line != header)
+        throw std::runtime_error("record_csv '" + path + "' exists and is not a recording of " +
+                                 std::to_string(cfg_.front_sonars) + " sonars (its first line is '" +
+                                 first_line.substr(0, 80) + "', expected '" + header +
+                                 "'): name another file or move this one away");
+      if (last_newline < size) {
+        if (::truncate(path.c_str(), static_cast<off_t>(last_newline)) != 0)
+          throw std::runtime_error("cannot cut the incomplete last row of '" + path + "': " + errorText(errno));
+        ROS_WARN("yamabico_explorer: '%s' ended in an incomplete row (%llu bytes): removed", path.c_str(),
+                 static_cast<unsigned long long>(size - last_newline));
+      }
+      committed_bytes_ = last_newline;
+      rows_before_ = newlines - 1;
+      errno = 0;
+      csv_.open(path, std::ios::app | std::ios::binary);
+      if (!csv_) throw std::runtime_error("cannot write '" + path + "': " + errorText(errno));
+      ROS_INFO("yamabico_explorer: continuing the recording %s after its %llu rows (%d front sonar ranges per row)",
+               path.c_str(), static_cast<unsigned long long>(rows_before_), cfg_.front_sonars);
+      return;
+    }
+    errno = 0;
+    csv_.open(path, std::ios::trunc | std::ios::binary);
+    if (!csv_) throw std::runtime_error("cannot write '" + path + "': " + errorText(errno));
+    int err = 0;
+    if (!writeRow(header + "\n", &err)) {
+      csv_.close();
+      if (::truncate(path.c_str(), 0) != 0) { /* a device such as /dev/full: nothing to cut */ }
+      throw std::runtime_error("cannot write '" + path + "': " + errorText(err));
+    }
+    ROS_INFO("yamabico_explorer: recording the %d front sonar ranges to %s", cfg_.front_sonars, path.c_str());
+  }
+
+  // One whole row per write, flushed: the file holds complete rows whenever the node dies. On a
+  // failure *err is the write's errno (0 when the stream gave none).
+  bool writeRow(const std::string& row, int* err) {
+    errno = 0;
     csv_.write(row.data(), static_cast<std::streamsize>(row.size()));
     csv_.flush();
+    *err = errno;
     if (!csv_) return false;
     committed_bytes_ += row.size();
     return true;
@@ -95,17 +160,18 @@ class Explorer {
       row.append(buf, res.ptr);
     }
     row += '\n';
-    if (writeRow(row)) {
+    int err = 0;
+    if (writeRow(row, &err)) {
       ++rows_;
       return;
     }
-    const int err = errno;
-    csv_.close();
+    csv_.close();  // (it may write the buffered part of the row again: the truncate below removes it)
     const bool cut = ::truncate(cfg_.record_csv.c_str(), static_cast<off_t>(committed_bytes_)) == 0;
     ROS_FATAL("yamabico_explorer: writing '%s' failed (%s) after %llu rows; %s", cfg_.record_csv.c_str(),
-              std::strerror(err), static_cast<unsigned long long>(rows_),
+              errorText(err).c_str(), static_cast<unsigned long long>(rows_before_ + rows_),
               cut ? "the file holds those rows" : "the file may end in an incomplete row");
     failed_ = true;
+    updater_.force_update();
     ros::requestShutdown();
   }
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -122,6 +188,7 @@ class Explorer {
     stat.add("episodes restarted", episodes_);
     stat.add("recording", cfg_.record_csv.empty() ? std::string("off") : cfg_.record_csv);
     stat.add("rows recorded", rows_);
+    stat.add("rows in the file before", rows_before_);
     stat.add("short arrays not recorded", short_arrays_);
   }
   void send(const ros::Time& stamp) {
@@ -133,7 +200,9 @@ class Explorer {
     cmd_pub_.publish(cmd);
     ++commands_;
   }
-  void onTimer(const ros::TimerEvent&) { send(ros::Time::now()); }
+  void onTimer(const ros::TimerEvent&) {
+    if (!failed_) send(ros::Time::now());
+  }
   void onSonar(const yamabico_rl::SonarArray::ConstPtr& msg) {
     if (failed_) return;
     ++sonar_messages_;
@@ -150,6 +219,7 @@ class Explorer {
   std::ofstream csv_;
   bool failed_ = false;
   std::uint64_t committed_bytes_ = 0;  // the file's length up to its last complete row
+  std::uint64_t rows_before_ = 0;      // rows the file held when the node started (a continued recording)
   std::uint64_t rows_ = 0, short_arrays_ = 0, commands_ = 0, sonar_messages_ = 0, episodes_ = 0;
   diagnostic_updater::Updater updater_;
   ros::Publisher cmd_pub_;

@@ -3,12 +3,14 @@
 
 - It answers every array with one wheel command and records exactly the arrays' front ranges, one
   whole row each, and reports the count on /diagnostics.
-- A write that fails while recording (here: a file size limit, as a full disk would) stops the node
-  with status 1 and a FATAL naming the rows written; the file is cut back to those complete rows.
+- A write that fails while recording (here: a file size limit with SIGXFSZ ignored, which fails a
+  write as a full disk does) stops the node with status 1 and a FATAL naming the rows written; the
+  file is cut back to those complete rows.
+- Started again on that file (as roslaunch respawns it), it continues the recording after its last
+  complete row; a file that is not a recording of its sonars is refused and left as it was.
 - A recording it cannot start (/dev/full) stops it at start-up with status 1.
 """
 import os
-import resource
 import shutil
 import signal
 import subprocess
@@ -36,6 +38,9 @@ class ExplorerNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_explorer_node")
+        # Inherited by the nodes: a write past a file size limit then fails with EFBIG, as a write to a
+        # full disk fails with ENOSPC, instead of killing the process.
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         cls.exe = find_node(PKG, "yamabico_explorer")
         cls.tmp = tempfile.mkdtemp(prefix="yamabico_explorer_test_")
         cls.cmds = []
@@ -69,14 +74,23 @@ class ExplorerNode(unittest.TestCase):
         for key, value in (("lockstep", True), ("seed", 3), ("record_csv", record_csv), ("diagnostic_period", 0.2)):
             rospy.set_param("/%s/%s" % (name, key), value)
 
-        def limit():
-            if limit_bytes is not None:
-                signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit then fails with EFBIG
-                resource.setrlimit(resource.RLIMIT_FSIZE, (limit_bytes, limit_bytes))
-
         remaps = ["%s:=/%s/%s" % (t, name, t) for t in ("sonar", "wheel_cmd", "episode")]
-        return subprocess.Popen([self.exe[0], "__name:=" + name] + remaps, preexec_fn=limit, stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, universal_newlines=True)
+        prefix = ["prlimit", "--fsize=%d" % limit_bytes] if limit_bytes is not None else []
+        # restore_signals=False: Popen would otherwise give the child SIGXFSZ's default back.
+        return subprocess.Popen(prefix + [self.exe[0], "__name:=" + name] + remaps, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, universal_newlines=True, restore_signals=False)
+
+    def finish(self, proc, interrupt=True):
+        """The node's exit status and output, after SIGINT when `interrupt`; killed if it hangs."""
+        if interrupt and proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+        try:
+            out, _ = proc.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            out, _ = proc.communicate()
+            self.fail("the explorer did not exit within 20 s:\n" + out)
+        return proc.returncode, out
 
     def status(self, node):
         """The last status of `node`'s "explorer" task ("<node>: explorer", with or without the leading /)."""
@@ -94,11 +108,15 @@ class ExplorerNode(unittest.TestCase):
             time.sleep(0.05)
         self.fail("timed out waiting for " + what)
 
-    def wait_subscribed(self, proc):
+    def wait_connected(self, proc):
+        """Both ways: the node's sonar subscription and this test's wheel_cmd subscription (a lockstep
+        answer sent before the latter connects would be lost, and no other would come)."""
         deadline = time.time() + 20.0
-        while self.sonar_pub.get_num_connections() == 0 and time.time() < deadline and proc.poll() is None:
+        while (self.sonar_pub.get_num_connections() == 0 or self.cmd_sub.get_num_connections() == 0) and \
+                time.time() < deadline and proc.poll() is None:
             time.sleep(0.05)
         self.assertGreater(self.sonar_pub.get_num_connections(), 0, "the explorer did not subscribe to sonar")
+        self.assertGreater(self.cmd_sub.get_num_connections(), 0, "no connection to the explorer's wheel_cmd")
 
     def publish(self, i):
         msg = SonarArray()
@@ -115,15 +133,22 @@ class ExplorerNode(unittest.TestCase):
         self.assertEqual(lines[0], "d0,d1,d2,d3,d4,d5,d6")
         return [[float(x) for x in line.split(",")] for line in lines[1:]]
 
+    def feed(self, proc, indices):
+        """Publishes arrays `indices` one at a time, each after the node's answer to the one before."""
+        for k, i in enumerate(indices):
+            with self.lock:
+                before = len(self.cmds)
+            self.publish(i)
+            self.wait_for("the answer to array %d" % i, lambda: len(self.cmds) > before or proc.poll() is not None)
+            self.assertIsNone(proc.poll(), "the explorer exited after %d arrays" % k)
+
     def test_answers_and_records_every_array(self):
         path = os.path.join(self.tmp, "explore.csv")
         proc = self.start("explorer_rec", path)
         try:
-            self.wait_subscribed(proc)
+            self.wait_connected(proc)
             n = 60
-            for i in range(n):
-                self.publish(i)
-                self.wait_for("wheel command %d" % (i + 1), lambda: len(self.cmds) >= i + 1)
+            self.feed(proc, range(n))
             self.wait_for("the explorer's diagnostics with %d rows" % n,
                           lambda: self.status("explorer_rec")[2].get("rows recorded") == str(n))
             level, message, values = self.status("explorer_rec")
@@ -132,48 +157,81 @@ class ExplorerNode(unittest.TestCase):
             self.assertEqual(values["commands sent"], str(n))
             self.assertEqual(values["mode"], "lockstep")
             rows = self.read_rows(path)  # flushed row by row: complete while the node runs
-            self.assertEqual(len(rows), n)
-            for i, row in enumerate(rows):
-                self.assertEqual(row, ranges_of(i)[:7], "row %d" % i)
+            self.assertEqual(rows, [ranges_of(i)[:7] for i in range(n)])
             with self.lock:
                 levels = [(c.left, c.right) for c in self.cmds]
+            self.assertEqual(len(levels), n)
             self.assertTrue(all(l in (-1, 0, 1) and r in (-1, 0, 1) for l, r in levels), levels)
         finally:
-            proc.send_signal(signal.SIGINT)
-            out, _ = proc.communicate(timeout=20)
-        self.assertEqual(proc.returncode, 0, out)
+            status, out = self.finish(proc)
+        self.assertEqual(status, 0, out)
 
     def test_failed_write_stops_the_node_and_keeps_whole_rows(self):
         path = os.path.join(self.tmp, "limited.csv")
         proc = self.start("explorer_full", path, limit_bytes=300)
         try:
-            self.wait_subscribed(proc)
+            self.wait_connected(proc)
             for i in range(200):
                 if proc.poll() is not None:
                     break
                 self.publish(i)
                 time.sleep(0.02)
-            out, _ = proc.communicate(timeout=20)
         finally:
-            if proc.poll() is None:
-                proc.kill()
+            status, out = self.finish(proc, interrupt=False)
         print(out)
-        self.assertEqual(proc.returncode, 1, out)
+        self.assertEqual(status, 1, out)
         self.assertIn("writing '%s' failed (File too large)" % path, out)
         self.assertIn("the file holds those rows", out)
         rows = self.read_rows(path)
         self.assertIn("after %d rows" % len(rows), out)
         self.assertGreater(len(rows), 0)
         self.assertLessEqual(os.path.getsize(path), 300)
-        for i, row in enumerate(rows):
-            self.assertEqual(row, ranges_of(i)[:7], "row %d" % i)
+        self.assertEqual(rows, [ranges_of(i)[:7] for i in range(len(rows))])
+
+        # Started again on the file, as roslaunch respawns it (the limit gone): it goes on after those rows.
+        kept = len(rows)
+        proc = self.start("explorer_again", path)
+        try:
+            self.wait_connected(proc)
+            self.feed(proc, range(kept, kept + 10))
+        finally:
+            status, out = self.finish(proc)
+        self.assertEqual(status, 0, out)
+        self.assertIn("continuing the recording %s after its %d rows" % (path, kept), out)
+        self.assertEqual(self.read_rows(path), [ranges_of(i)[:7] for i in range(kept + 10)])
+
+    def test_continues_a_recording_cut_short_mid_row(self):
+        path = os.path.join(self.tmp, "cut.csv")
+        with open(path, "w") as f:
+            f.write("d0,d1,d2,d3,d4,d5,d6\n")
+            for i in range(3):
+                f.write(",".join(repr(v) for v in ranges_of(i)[:7]) + "\n")
+            f.write("0.0625,1.5,2.")  # a power loss mid-row
+        proc = self.start("explorer_cut", path)
+        try:
+            self.wait_connected(proc)
+            self.feed(proc, range(3, 8))
+        finally:
+            status, out = self.finish(proc)
+        self.assertEqual(status, 0, out)
+        self.assertIn("ended in an incomplete row (13 bytes): removed", out)
+        self.assertEqual(self.read_rows(path), [ranges_of(i)[:7] for i in range(8)])
+
+    def test_refuses_a_file_that_is_not_its_recording(self):
+        path = os.path.join(self.tmp, "other.csv")
+        text = "time,x,y\n0,1,2\n"
+        with open(path, "w") as f:
+            f.write(text)
+        status, out = self.finish(self.start("explorer_other", path), interrupt=False)
+        self.assertEqual(status, 1, out)
+        self.assertIn("exists and is not a recording of 7 sonars (its first line is 'time,x,y'", out)
+        with open(path) as f:
+            self.assertEqual(f.read(), text)
 
     def test_a_recording_it_cannot_start_stops_it_at_once(self):
-        proc = self.start("explorer_devfull", "/dev/full")
-        out, _ = proc.communicate(timeout=20)
-        self.assertEqual(proc.returncode, 1, out)
+        status, out = self.finish(self.start("explorer_devfull", "/dev/full"), interrupt=False)
+        self.assertEqual(status, 1, out)
         self.assertIn("cannot write '/dev/full': No space left on device", out)
-
 
 if __name__ == "__main__":
     rostest.rosrun(PKG, "test_explorer_node", ExplorerNode, sys.argv)

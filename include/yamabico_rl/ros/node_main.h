@@ -18,7 +18,7 @@ namespace detail {
 template <class Node, class = void>
 struct HasExitStatus : std::false_type {};
 template <class Node>
-struct HasExitStatus<Node, std::void_t<decltype(std::declval<const Node&>().exitStatus())>> : std::true_type {};
+struct HasExitStatus<Node, std::void_t<decltype(std::declval<Node&>().exitStatus())>> : std::true_type {};
 }  // namespace detail
 
 template <class Node>
