@@ -17,7 +17,7 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
-#include <vector>
+#include <sstream>
 
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/SonarArray.h"
@@ -76,30 +76,22 @@ class Explorer {
     const std::string& path = cfg_.record_csv;
     std::string header;
     for (int i = 0; i < cfg_.front_sonars; ++i) header += (i ? ",d" : "d") + std::to_string(i);
-    std::uint64_t size = 0, last_newline = 0, newlines = 0;
-    std::string first_line;
+    std::string text;  // the existing file's bytes (a recording: some MB at most)
     struct stat st {};
     if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {  // (not a device such as /dev/full)
       std::ifstream in(path, std::ios::binary);
-      std::vector<char> buf(1 << 16);
-      for (;;) {
-        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-        if (in.gcount() <= 0) break;
-        for (std::streamsize i = 0; i < in.gcount(); ++i) {
-          if (buf[i] == '\n') {
-            ++newlines;
-            last_newline = size + static_cast<std::uint64_t>(i) + 1;
-          } else if (newlines == 0 && first_line.size() < 4096) {
-            first_line += buf[i];
-          }
-        }
-        size += static_cast<std::uint64_t>(in.gcount());
-      }
-      if (size != static_cast<std::uint64_t>(st.st_size))
-        throw std::runtime_error("record_csv '" + path + "' exists but cannot be read (" +
-                                 std::to_string(size) + " of " + std::to_string(st.st_size) +
-                                 " bytes): it is not emptied; name another file");
+      std::ostringstream os;
+      if (st.st_size > 0) os << in.rdbuf();
+      text = os.str();
+      if (text.size() != static_cast<std::size_t>(st.st_size))
+        throw std::runtime_error("record_csv '" + path + "' exists but cannot be read (" + std::to_string(text.size()) +
+                                 " of " + std::to_string(st.st_size) + " bytes): it is not emptied; name another file");
     }
+    const std::uint64_t size = text.size();
+    const std::size_t last_nl = text.rfind('\n');
+    const std::uint64_t last_newline = last_nl == std::string::npos ? 0 : last_nl + 1;  // end of the last whole row
+    const auto newlines = static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'));
+    std::string first_line = text.substr(0, std::min<std::size_t>(text.find('\n'), 4096));
     if (!first_line.empty() && first_line.back() == '\r') first_line.pop_back();
     if (size > 0) {
       if (newlines == 0 || first_line != header)

@@ -34,6 +34,11 @@ def ranges_of(i):
     return [float("inf") if (i + k) % 17 == 0 else 0.125 * ((i * 7 + k) % 40) + 0.0625 for k in range(12)]
 
 
+def rows_of(indices):
+    """The rows the arrays `indices` make: their 7 front ranges."""
+    return [ranges_of(i)[:7] for i in indices]
+
+
 class ExplorerNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -157,7 +162,7 @@ class ExplorerNode(unittest.TestCase):
             self.assertEqual(values["commands sent"], str(n))
             self.assertEqual(values["mode"], "lockstep")
             rows = self.read_rows(path)  # flushed row by row: complete while the node runs
-            self.assertEqual(rows, [ranges_of(i)[:7] for i in range(n)])
+            self.assertEqual(rows, rows_of(range(n)))
             with self.lock:
                 levels = [(c.left, c.right) for c in self.cmds]
             self.assertEqual(len(levels), n)
@@ -186,7 +191,7 @@ class ExplorerNode(unittest.TestCase):
         self.assertIn("after %d rows" % len(rows), out)
         self.assertGreater(len(rows), 0)
         self.assertLessEqual(os.path.getsize(path), 300)
-        self.assertEqual(rows, [ranges_of(i)[:7] for i in range(len(rows))])
+        self.assertEqual(rows, rows_of(range(len(rows))))
 
         # Started again on the file, as roslaunch respawns it (the limit gone): it goes on after those rows.
         kept = len(rows)
@@ -198,14 +203,14 @@ class ExplorerNode(unittest.TestCase):
             status, out = self.finish(proc)
         self.assertEqual(status, 0, out)
         self.assertIn("continuing the recording %s after its %d rows" % (path, kept), out)
-        self.assertEqual(self.read_rows(path), [ranges_of(i)[:7] for i in range(kept + 10)])
+        self.assertEqual(self.read_rows(path), rows_of(range(kept + 10)))
 
     def test_continues_a_recording_cut_short_mid_row(self):
         path = os.path.join(self.tmp, "cut.csv")
         with open(path, "w") as f:
             f.write("d0,d1,d2,d3,d4,d5,d6\n")
-            for i in range(3):
-                f.write(",".join(repr(v) for v in ranges_of(i)[:7]) + "\n")
+            for row in rows_of(range(3)):
+                f.write(",".join(repr(v) for v in row) + "\n")
             f.write("0.0625,1.5,2.")  # a power loss mid-row
         proc = self.start("explorer_cut", path)
         try:
@@ -215,7 +220,7 @@ class ExplorerNode(unittest.TestCase):
             status, out = self.finish(proc)
         self.assertEqual(status, 0, out)
         self.assertIn("ended in an incomplete row (13 bytes): removed", out)
-        self.assertEqual(self.read_rows(path), [ranges_of(i)[:7] for i in range(8)])
+        self.assertEqual(self.read_rows(path), rows_of(range(8)))
 
     def test_refuses_a_file_that_is_not_its_recording(self):
         path = os.path.join(self.tmp, "other.csv")
