@@ -91,22 +91,19 @@ SampleMatrix readSonarCsv(const std::string& path, bool* cut_short) {
       *cut_short = true;
       break;
     }
+    const char* hint = unterminated ? " (the last line, without a newline: cut short?)" : "";
     const auto fields = splitCsv(line);
-    std::string error;
-    double row[kFrontSonars];
-    if (fields.size() != width) {
-      error = "line " + std::to_string(line_no) + " has " + std::to_string(fields.size()) + " fields, the header has " +
-              std::to_string(width);
-    } else {
-      for (int i = 0; i < kFrontSonars && error.empty(); ++i) {
-        const std::string& f = fields[static_cast<std::size_t>(columns[i])];
-        if (!parseValue(f, row[i])) error = "line " + std::to_string(line_no) + ", column d" + std::to_string(i) + ": '" + f + "' is not a number";
-      }
+    if (fields.size() != width)
+      throw DataError("data '" + path + "': line " + std::to_string(line_no) + " has " +
+                      std::to_string(fields.size()) + " fields, the header has " + std::to_string(width) + hint);
+    for (int i = 0; i < kFrontSonars; ++i) {
+      double v;
+      const std::string& f = fields[static_cast<std::size_t>(columns[i])];
+      if (!parseValue(f, v))
+        throw DataError("data '" + path + "': line " + std::to_string(line_no) + ", column d" + std::to_string(i) +
+                        ": '" + f + "' is not a number" + hint);
+      values.push_back(v);
     }
-    if (!error.empty()) {
-      throw DataError("data '" + path + "': " + error + (unterminated ? " (the last line, without a newline: cut short?)" : ""));
-    }
-    values.insert(values.end(), row, row + kFrontSonars);
     ++rows;
   }
   if (in.bad()) throw DataError("data '" + path + "': read error");
