@@ -8,7 +8,6 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Range.h>
-#include <tf2/LinearMath/Quaternion.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "yamabico_rl/EpisodeEvent.h"
