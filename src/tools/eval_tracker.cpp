@@ -3,6 +3,7 @@
 //
 //   yamabico bench vision_accuracy [--scenarios N] [--seed S] [--noise SIGMA] [--width W --height H]
 //                                  [--config SIM_YAML] [--tracker TRACKER_YAML] [--show K]
+//                                  [--detections FILE] [--compare FILE]
 //
 // Each scenario comes from the simulator's seeded generator: even ones as generated (random heading,
 // so the target is often out of view), odd ones with the robot facing the target (within 0.5 rad) at
@@ -15,12 +16,16 @@
 // Agreement is counted on the fully-in-view frames; every disagreement is listed with its cause:
 // "threshold" when the true value lies within 1.5 px of the threshold it fell on the other side of
 // (pixel discretisation of the rendering), else "other". Frames with the target wholly out of view
-// or wholly behind the obstacle count the tracker's false detections. Progress on stderr; the last
-// line of stdout is the JSON.
+// or wholly behind the obstacle count the tracker's false detections. --detections FILE writes the
+// tracker's detection of every scenario (JSON lines); --compare FILE counts the scenarios whose
+// detection or state differs from such a file (written by another build or config), to show whether a
+// change of the tracker alters its output on the simulator's frames. Progress on stderr; the last line
+// of stdout is the JSON.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <random>
 #include <vector>
@@ -28,6 +33,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli.h"
+#include "yamabico_rl/common/atomic_file.h"
 #include "yamabico_rl/sim/camera_model.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/vision/blob_tracker.h"
@@ -39,11 +45,14 @@ using nlohmann::json;
 static const char* kUsage =
     "usage: yamabico bench vision_accuracy [--scenarios N] [--seed S] [--noise SIGMA] [--width W --height H]\n"
     "                                      [--config SIM_YAML] [--tracker TRACKER_YAML] [--show K]\n"
+    "                                      [--detections FILE] [--compare FILE]\n"
     "  --scenarios N  random scenarios (default 10000)\n"
     "  --seed S       seed of the scenario generator (default 1)\n"
     "  --noise SIGMA  camera pixel noise (default: the sim config's camera/noise_stddev)\n"
     "  --width/--height  camera resolution (default: the sim config's)\n"
-    "  --show K       list at most K disagreements (default 20)\n";
+    "  --show K       list at most K disagreements (default 20)\n"
+    "  --detections FILE  write the tracker's detection of each scenario (JSON lines)\n"
+    "  --compare FILE     count the scenarios whose detection differs from FILE's (same scenarios)\n";
 
 namespace {
 
@@ -240,11 +249,42 @@ double thresholdMargin(const vision::VisionStateConfig& c, const Truth& t, int t
   return m;
 }
 
+/** One scenario's detection as a JSON line (what --detections writes and --compare reads). */
+json detectionLine(long long i, const vision::Detection& d, int state) {
+  return {{"scenario", i},
+          {"visible", d.visible},
+          {"area", d.area},
+          {"bbox", {d.bbox.x, d.bbox.y, d.bbox.width, d.bbox.height}},
+          {"cx", d.cx},
+          {"cy", d.cy},
+          {"size_height", d.size_height},
+          {"state", state}};
+}
+
+std::vector<json> readDetections(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::vector<json> out;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    try {
+      out.push_back(json::parse(line));
+    } catch (const json::exception& e) {
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": not a JSON line: " + e.what());
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"scenarios", "seed", "noise", "width", "height", "config", "tracker", "show"});
+    const cli::Args args(argc, argv, {"scenarios", "seed", "noise", "width", "height", "config", "tracker", "show",
+                                          "detections", "compare"});
     sim::SimConfig cfg = cli::loadSimConfig(args);
     if (args.has("noise")) cfg.camera.noise_stddev = args.number("noise", 0);
     if (args.has("width")) cfg.camera.width = static_cast<int>(args.integer("width", cfg.camera.width));
@@ -273,6 +313,18 @@ int main(int argc, char** argv) {
     std::map<std::string, long long> causes;
     std::map<std::string, long long> truth_states;
     json listed = json::array();
+    const std::string detections_path = args.str("detections");
+    std::string detections_out;
+    std::vector<json> before;
+    if (args.has("compare")) {
+      before = readDetections(args.str("compare"));
+      if (static_cast<long long>(before.size()) != n) {
+        throw std::runtime_error("--compare: '" + args.str("compare") + "' holds " + std::to_string(before.size()) +
+                                 " scenarios, this run " + std::to_string(n) + " (use the same --scenarios and --seed)");
+      }
+    }
+    long long changed = 0, state_changed = 0, changed_fully_in_view = 0;
+    json listed_changed = json::array();
     cv::Mat image;
     for (long long i = 0; i < n; ++i) {
       if (i > 0 && i % 500 == 0) std::cerr << "vision_accuracy: " << i << " / " << n << "\n";
@@ -287,6 +339,18 @@ int main(int argc, char** argv) {
       const int got_plain = vs.update(dp.visible, dp.cx_norm, dp.size_measure);
       plain_agree += got == got_plain;
       occluded += t.occluded;
+      if (!detections_path.empty() || !before.empty()) {
+        const json line = detectionLine(i, d, got);
+        if (!detections_path.empty()) detections_out += line.dump() + "\n";
+        if (!before.empty() && before[i] != line) {
+          ++changed;
+          state_changed += before[i].value("state", -1) != got;
+          changed_fully_in_view += t.kind == Truth::FullyInView;
+          if (static_cast<long long>(listed_changed.size()) < show) {
+            listed_changed.push_back({{"scenario", i}, {"truth", kindName(t.kind)}, {"before", before[i]}, {"now", line}});
+          }
+        }
+      }
       if (t.kind == Truth::OutOfView || t.kind == Truth::Hidden) {
         ++(t.kind == Truth::OutOfView ? out : hidden_frames);
         if (d.visible) {
@@ -335,6 +399,7 @@ int main(int argc, char** argv) {
                           {"cause", cause}});
       }
     }
+    if (!detections_path.empty()) writeFileAtomically(detections_path, detections_out);
     json j;
     j["scenarios"] = n;
     j["resolution"] = std::to_string(w) + "x" + std::to_string(h);
@@ -355,6 +420,15 @@ int main(int argc, char** argv) {
     j["listed_false_detections"] = listed_false;
     j["agreement_with_plain_hsv"] = static_cast<double>(plain_agree) / n;
     j["listed"] = listed;
+    if (!before.empty()) {
+      j["compared_with"] = args.str("compare");
+      j["detections_changed"] = changed;
+      j["states_changed"] = state_changed;
+      j["changed_fully_in_view"] = changed_fully_in_view;
+      j["listed_changes"] = listed_changed;
+      std::cerr << "vision_accuracy: " << changed << " detections (" << state_changed << " states) differ from '"
+                << args.str("compare") << "'\n";
+    }
     std::cerr << "vision_accuracy: " << agree << " / " << full << " fully-in-view frames agree ("
               << (full ? 100.0 * agree / full : 0.0) << " %), " << false_detections << " false detections in "
               << out + hidden_frames << " frames without the target in sight\n";
