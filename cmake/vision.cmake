@@ -32,14 +32,17 @@ yamabico_install_programs(target_tracker yamabico_track yamabico_bench_tracker y
 
 # Unit tests (no ROS master).
 yamabico_add_gtest(test_blob_tracker test/unit/test_blob_tracker.cpp yamabico_vision)
+yamabico_add_gtest(test_blob_tracker_pieces test/unit/test_blob_tracker_pieces.cpp yamabico_vision)
 yamabico_add_gtest(test_blob_tracker_config test/unit/test_blob_tracker_config.cpp yamabico_vision yamabico_common)
 yamabico_add_gtest(test_vision_state test/unit/test_vision_state.cpp yamabico_vision)
 if(TARGET test_blob_tracker_config)
   target_compile_definitions(test_blob_tracker_config PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
-if(TARGET test_blob_tracker)
-  target_link_libraries(test_blob_tracker ${OpenCV_LIBS})
-endif()
+foreach(t test_blob_tracker test_blob_tracker_pieces)
+  if(TARGET ${t})
+    target_link_libraries(${t} ${OpenCV_LIBS})
+  endif()
+endforeach()
 
 # Node tests (rostest).
 if(CATKIN_ENABLE_TESTING)

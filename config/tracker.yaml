@@ -25,6 +25,16 @@ subsample: 0         # [px] grid step k of the coarse pass: one row in k is scan
 size_min_row_pixels: 2  # [px] rows of the blob with fewer pixels do not count for its height (the size
                         # measure), so that a stray noise pixel of the colour touching the target's top or
                         # bottom edge does not make it taller; not applied to blobs narrower than 4x this.
+# One target from its pieces: a highlight (bright, unsaturated), an occluder of another colour or JPEG
+# blocks split a real camera's target into pieces. Pieces of at least min_area that lie side by side
+# (sharing rows) or one above the other (sharing columns), with a gap of at most merge_gap of their
+# joint height, are one target; the largest such target wins. Its centre is that of the pieces'
+# silhouette with each row filled between its outermost pixels. A separate yellow object farther away
+# (or smaller beside it, sharing too few rows) stays out. docs/TRACKER.md, "One target from its pieces".
+merge_gap: 0.3       # [-] largest gap as a fraction of the pieces' joint height; 0 = the largest piece
+                     # alone and the mean of its pixels (the plain pipeline's answer)
+merge_overlap: 0.6   # [-] pieces side by side share at least this fraction of the taller one's rows;
+                     # one above the other, of the wider one's columns
 
 # --- Vision state (paper section 4.2.1): 3 positions x 3 sizes + lost left + lost right ------------
 # position: the blob centroid's x, normalised to the image width ((cx + 0.5) / width)

@@ -194,10 +194,10 @@ void TrackerRos::reconfigure(yamabico_rl::TrackerConfig& dr, uint32_t /*level*/)
     state_.setConfig(next.state);
     config_ = next;
     ROS_INFO("%s: reconfigured (hue %d..%d, sat %d..%d, val %d..%d, min_area %g, subsample %d, size_min_row_pixels %d, "
-             "position %g / %g, size %g / %g, default lost side %s)",
+             "merge_gap %g, merge_overlap %g, position %g / %g, size %g / %g, default lost side %s)",
              nh_priv_.getNamespace().c_str(), config_.hue_min, config_.hue_max, config_.sat_min, config_.sat_max,
              config_.val_min, config_.val_max, config_.min_area, config_.subsample, config_.size_min_row_pixels,
-             config_.state.position_left_max,
+             config_.merge_gap, config_.merge_overlap, config_.state.position_left_max,
              config_.state.position_right_min, config_.state.size_medium_min, config_.state.size_large_min,
              config_.state.default_lost_side.c_str());
   } catch (const std::exception& e) {
@@ -259,6 +259,7 @@ void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& msg) {
     ++frames_unseen_;
     ++window_unseen_;
   }
+  if (d.pieces > 1) ++window_pieces_;
   window_time_sum_ += dt;
   window_time_max_ = std::max(window_time_max_, dt);
 
@@ -286,11 +287,12 @@ void TrackerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("max processing time [ms]", 1e3 * window_time_max_);
   stat.add("frames without target since last report", window_unseen_);
   stat.add("share of frames without target", unseen);
+  stat.add("frames with the target in pieces since last report (highlight, occluder)", window_pieces_);
   stat.add("frames total", frames_);
   stat.add("frames without target total", frames_unseen_);
   stat.add("frames dropped total (encoding / malformed)", frames_dropped_);
   stat.add("lost side memory", vision::lostSideName(state_.lostSide()));
-  window_frames_ = window_unseen_ = 0;
+  window_frames_ = window_unseen_ = window_pieces_ = 0;
   window_time_sum_ = window_time_max_ = 0.0;
 }
 

@@ -110,42 +110,191 @@ inline uint32_t packPixel(const uint8_t* p) {
 // ---------------------------------------------------------------------------------------------------------
 // BlobTracker
 
-struct BlobTracker::Accum {
-  int64_t n = 0, sx = 0, sy = 0;
-  int min_x = INT_MAX, max_x = -1, min_y = INT_MAX, max_y = -1;
-  int* rows = nullptr;  // pixels per image row (image height entries, zeroed by the owner)
+void BlobTracker::Accum::addRow(int y, int x0, int x1, int64_t len) {
+  if (rows[y] == 0) {
+    row_x0[y] = x0;
+    row_x1[y] = x1;
+  } else {
+    row_x0[y] = std::min(row_x0[y], x0);
+    row_x1[y] = std::max(row_x1[y], x1);
+  }
+  rows[y] += static_cast<int>(len);
+}
 
-  void addRun(int y, int x0, int x1) {  // pixels [x0, x1) of row y
-    const int64_t len = x1 - x0;
-    n += len;
-    rows[y] += static_cast<int>(len);
-    sx += static_cast<int64_t>(x0 + x1 - 1) * len / 2;
-    sy += len * y;
-    min_x = std::min(min_x, x0);
-    max_x = std::max(max_x, x1 - 1);
-    min_y = std::min(min_y, y);
-    max_y = std::max(max_y, y);
+void BlobTracker::Accum::addRun(int y, int x0, int x1) {
+  const int64_t len = x1 - x0;
+  n += len;
+  addRow(y, x0, x1 - 1, len);
+  sx += static_cast<int64_t>(x0 + x1 - 1) * len / 2;
+  sy += len * y;
+  min_x = std::min(min_x, x0);
+  max_x = std::max(max_x, x1 - 1);
+  min_y = std::min(min_y, y);
+  max_y = std::max(max_y, y);
+}
+
+void BlobTracker::Accum::addBlock(int x0, int y0, int x1, int y1) {
+  const int64_t w = x1 - x0, h = y1 - y0;
+  n += w * h;
+  for (int y = y0; y < y1; ++y) addRow(y, x0, x1 - 1, w);
+  sx += h * (static_cast<int64_t>(x0 + x1 - 1) * w / 2);
+  sy += w * (static_cast<int64_t>(y0 + y1 - 1) * h / 2);
+  min_x = std::min(min_x, x0);
+  max_x = std::max(max_x, x1 - 1);
+  min_y = std::min(min_y, y0);
+  max_y = std::max(max_y, y1 - 1);
+}
+
+void BlobTracker::Accum::add(const Accum& o) {
+  if (o.n == 0) return;
+  n += o.n;
+  sx += o.sx;
+  sy += o.sy;
+  min_x = std::min(min_x, o.min_x);
+  max_x = std::max(max_x, o.max_x);
+  min_y = std::min(min_y, o.min_y);
+  max_y = std::max(max_y, o.max_y);
+  for (int y = o.min_y; y <= o.max_y; ++y) {
+    if (o.rows[y] > 0) addRow(y, o.row_x0[y], o.row_x1[y], o.rows[y]);
   }
-  void addBlock(int x0, int y0, int x1, int y1) {  // the whole block [x0, x1) x [y0, y1)
-    const int64_t w = x1 - x0, h = y1 - y0;
-    n += w * h;
-    for (int y = y0; y < y1; ++y) rows[y] += static_cast<int>(w);
-    sx += h * (static_cast<int64_t>(x0 + x1 - 1) * w / 2);
-    sy += w * (static_cast<int64_t>(y0 + y1 - 1) * h / 2);
-    min_x = std::min(min_x, x0);
-    max_x = std::max(max_x, x1 - 1);
-    min_y = std::min(min_y, y0);
-    max_y = std::max(max_y, y1 - 1);
+}
+
+void BlobTracker::Accum::toDetection(Detection& d, int min_row_pixels, bool fill) const {
+  d.visible = true;
+  d.area = static_cast<int>(n);
+  d.cx = static_cast<double>(sx) / static_cast<double>(n);
+  d.cy = static_cast<double>(sy) / static_cast<double>(n);
+  if (fill) {
+    // Integer sums: for a row that is one run this is exactly the pixels' sum, so a blob with one run
+    // per row gets the very same centre as without filling.
+    int64_t fn = 0, fsx = 0, fsy = 0;
+    for (int y = min_y; y <= max_y; ++y) {
+      if (rows[y] == 0) continue;
+      const int64_t len = row_x1[y] - row_x0[y] + 1;
+      fn += len;
+      fsx += static_cast<int64_t>(row_x0[y] + row_x1[y]) * len / 2;
+      fsy += len * y;
+    }
+    d.cx = static_cast<double>(fsx) / static_cast<double>(fn);
+    d.cy = static_cast<double>(fsy) / static_cast<double>(fn);
   }
-  void toDetection(Detection& d, int min_row_pixels) const {
-    d.visible = true;
-    d.area = static_cast<int>(n);
-    d.cx = static_cast<double>(sx) / static_cast<double>(n);
-    d.cy = static_cast<double>(sy) / static_cast<double>(n);
-    d.bbox = cv::Rect(min_x, min_y, max_x - min_x + 1, max_y - min_y + 1);
-    d.size_height = sizeHeight(rows + min_y, d.bbox.height, min_row_pixels);
+  d.bbox = cv::Rect(min_x, min_y, max_x - min_x + 1, max_y - min_y + 1);
+  d.size_height = sizeHeight(rows + min_y, d.bbox.height, min_row_pixels);
+}
+
+void BlobTracker::reserveRows(int slots, int h) {
+  const size_t need = static_cast<size_t>(3) * h * slots;
+  if (row_scratch_.size() < need) row_scratch_.resize(need);
+}
+
+void BlobTracker::rowsFor(Accum& acc, int slot, int h) {
+  const size_t need = static_cast<size_t>(3) * h * (slot + 1);
+  if (row_scratch_.size() < need) throw std::logic_error("BlobTracker: row scratch not reserved");
+  int* base = row_scratch_.data() + static_cast<size_t>(3) * h * slot;
+  std::fill(base, base + h, 0);
+  acc.rows = base;
+  acc.row_x0 = base + h;
+  acc.row_x1 = base + 2 * h;
+}
+
+namespace {
+// A piece that fills less than this share of its box is a ring or a scatter: the colour fringe around
+// an object where two other colours blend, or noise; it is not taken in as a part of the target.
+constexpr double kMinPieceFill = 0.3;
+bool dense(int64_t n, int w, int h) { return static_cast<double>(n) >= kMinPieceFill * w * h; }
+}  // namespace
+
+bool BlobTracker::sideBySide(const Piece& a, const Piece& b, double gap_scale) const {
+  const int ah = a.y1 - a.y0 + 1, bh = b.y1 - b.y0 + 1;
+  const int shared_rows = std::min(a.y1, b.y1) - std::max(a.y0, b.y0) + 1;
+  const int gap_x = std::max(a.x0, b.x0) - std::min(a.x1, b.x1) - 1;
+  return shared_rows >= config_.merge_overlap * std::max(ah, bh) && gap_x <= config_.merge_gap * gap_scale;
+}
+
+bool BlobTracker::joinable(const Piece& a, const Piece& b) const {
+  const int ah = a.y1 - a.y0 + 1, bh = b.y1 - b.y0 + 1, aw = a.x1 - a.x0 + 1, bw = b.x1 - b.x0 + 1;
+  if (!dense(a.n, aw, ah) || !dense(b.n, bw, bh)) return false;
+  const int joint_h = std::max(a.y1, b.y1) - std::min(a.y0, b.y0) + 1;
+  const int joint_w = std::max(a.x1, b.x1) - std::min(a.x0, b.x0) + 1;
+  // Side by side: they share most of the taller one's rows; the gap is at most merge_gap of the joint
+  // box's height, or of half its width (short pieces: the target's top above a band, split again by
+  // a highlight).
+  if (sideBySide(a, b, std::max(joint_h, joint_w / 2))) return true;
+  // One above the other: they share most of the wider one's columns, the gap is at most merge_gap of
+  // the joint height, and neither is a thin line (a JPEG ringing or a colour fringe along the
+  // target's edge is one to three rows: at most a tenth of the joint height).
+  const int shared_cols = std::min(a.x1, b.x1) - std::max(a.x0, b.x0) + 1;
+  const int gap_y = std::max(a.y0, b.y0) - std::min(a.y1, b.y1) - 1;
+  return shared_cols >= config_.merge_overlap * std::max(aw, bw) && gap_y <= config_.merge_gap * joint_h &&
+         10 * std::min(ah, bh) >= joint_h;
+}
+
+int BlobTracker::groupPieces() {
+  const int n = static_cast<int>(pieces_.size());
+  group_.resize(n);
+  for (int i = 0; i < n; ++i) group_[i] = i;
+  if (config_.merge_gap <= 0.0 || n < 2) return 0;
+  // Two pieces that are joinable are one target, and so are two groups whose boxes are (a target's
+  // top and bottom, each split by a highlight, are joined as halves first). Few pieces: at most
+  // kMaxPieces, so the quadratic passes cost nothing next to the labelling.
+  auto root = [this](int a) {
+    while (group_[a] != a) a = group_[a] = group_[group_[a]];
+    return a;
+  };
+  auto unite = [&](int a, int b) {
+    a = root(a);
+    b = root(b);
+    if (a == b) return false;
+    if (b < a) std::swap(a, b);
+    group_[b] = a;  // the root is the group's largest piece (pieces are sorted by size)
+    return true;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (joinable(pieces_[i], pieces_[j])) unite(i, j);
+    }
   }
-};
+  std::vector<Piece>& box = group_boxes_;
+  for (bool changed = true; changed;) {
+    changed = false;
+    box.assign(n, Piece{INT_MAX, INT_MAX, -1, -1, 0});
+    for (int i = 0; i < n; ++i) {
+      Piece& b = box[root(i)];
+      const Piece& p = pieces_[i];
+      b = Piece{std::min(b.x0, p.x0), std::min(b.y0, p.y0), std::max(b.x1, p.x1), std::max(b.y1, p.y1), b.n + p.n};
+    }
+    for (int i = 0; i < n && !changed; ++i) {
+      if (root(i) != i) continue;
+      for (int j = i + 1; j < n && !changed; ++j) {
+        if (root(j) != j) continue;
+        if (joinable(box[i], box[j])) {
+          changed = unite(i, j);
+          continue;
+        }
+        // Two groups side by side with a wider gap than their own height allows (a short top split by
+        // a broad highlight) are one target when together they lie on top of (or under) a third.
+        const int joint_w = std::max(box[i].x1, box[j].x1) - std::min(box[i].x0, box[j].x0) + 1;
+        if (!sideBySide(box[i], box[j], joint_w)) continue;
+        const Piece both{std::min(box[i].x0, box[j].x0), std::min(box[i].y0, box[j].y0),
+                         std::max(box[i].x1, box[j].x1), std::max(box[i].y1, box[j].y1), box[i].n + box[j].n};
+        for (int m = 0; m < n && !changed; ++m) {
+          if (m != i && m != j && root(m) == m && joinable(both, box[m])) {
+            unite(i, j);
+            unite(i, m);
+            changed = true;
+          }
+        }
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) group_[i] = root(i);
+  // The group with the most pixels; of equals, the one holding the larger piece.
+  int best = 0;
+  for (int i = 1; i < n; ++i) {
+    if (group_[i] == i && box[i].n > box[best].n) best = i;
+  }
+  return best;
+}
 
 BlobTracker::BlobTracker(TrackerConfig config) : config_(), threshold_(config_) { setConfig(std::move(config)); }
 
@@ -206,6 +355,11 @@ void BlobTracker::labelRuns(const std::vector<Run>& runs) {
   for (int r = 0; r < n; ++r) parent_[r] = find(r);  // roots are the raster-first run of each component
 }
 
+namespace {
+// Pieces taken into account for one target (the largest ones); more would only be noise.
+constexpr int kMaxPieces = 32;
+}  // namespace
+
 Detection BlobTracker::detectFull(const cv::Mat& image, Encoding e) {
   const int w = image.cols, h = image.rows;
   pixel_runs_.clear();
@@ -215,24 +369,31 @@ Detection BlobTracker::detectFull(const cv::Mat& image, Encoding e) {
   // Area per component (at its root); the largest wins, the raster-first of equals.
   stack_.assign(n, 0);
   for (int i = 0; i < n; ++i) stack_[parent_[i]] += pixel_runs_[i].pixels;
-  int best = -1;
+  // Candidates: every component of at least min_area, the largest first (raster order among equals);
+  // without merging only the largest.
+  const int min_px = minAreaPixels(w, h);
+  std::vector<int>& roots = row_start_;
+  roots.clear();
   for (int i = 0; i < n; ++i) {
-    if (parent_[i] == i && (best < 0 || stack_[i] > stack_[best])) best = i;
+    if (parent_[i] == i && stack_[i] >= min_px) roots.push_back(i);
   }
-  Detection d;
-  d.image_width = w;
-  d.image_height = h;
-  if (best >= 0 && stack_[best] >= minAreaPixels(w, h)) {
-    Accum acc;
-    row_counts_[0].assign(h, 0);
-    acc.rows = row_counts_[0].data();
-    for (int i = best; i < n; ++i) {
-      if (parent_[i] == best) acc.addRun(pixel_runs_[i].row, pixel_runs_[i].x0, pixel_runs_[i].x1);
+  std::stable_sort(roots.begin(), roots.end(), [this](int a, int b) { return stack_[a] > stack_[b]; });
+  const size_t keep = config_.merge_gap > 0.0 ? static_cast<size_t>(kMaxPieces) : 1;
+  if (roots.size() > keep) roots.resize(keep);
+  accs_.assign(roots.size(), Accum());
+  reserveRows(static_cast<int>(roots.size()) + 1, h);
+  piece_of_.assign(n, -1);
+  for (size_t j = 0; j < roots.size(); ++j) {
+    piece_of_[roots[j]] = static_cast<int>(j);
+    rowsFor(accs_[j], static_cast<int>(j) + 1, h);
+  }
+  if (!roots.empty()) {
+    for (int i = *std::min_element(roots.begin(), roots.end()); i < n; ++i) {
+      const int p = piece_of_[parent_[i]];
+      if (p >= 0) accs_[p].addRun(pixel_runs_[i].row, pixel_runs_[i].x0, pixel_runs_[i].x1);
     }
-    acc.toDetection(d, config_.size_min_row_pixels);
   }
-  normaliseDetection(d);
-  return d;
+  return finish(w, h);
 }
 
 namespace {
@@ -292,7 +453,10 @@ void BlobTracker::growFrom(const cv::Mat& image, Encoding e, int k, int root, ui
     for (int gx = r.x0; gx < r.x1; ++gx) {
       uint8_t& v = visited_[r.row * gw + gx];
       if (v) {
-        if (v != mark) return;  // an earlier candidate's growth reached this blob: it is part of that one
+        // An earlier candidate's growth reached this blob. Without merging it is taken as a part of
+        // that one; with merging it may have taken only the blocks it shares with it (pieces within k
+        // pixels of each other): grow the rest, the merge joins the two.
+        if (v != mark && config_.merge_gap <= 0.0) return;
         continue;
       }
       v = mark;
@@ -370,35 +534,88 @@ Detection BlobTracker::detectCoarse(const cv::Mat& image, Encoding e, int k) {
   labelRuns(cell_runs_);
   const int n = static_cast<int>(cell_runs_.size());
 
-  // Candidates: the component with the most sampled pixels and up to two others with at least half
-  // as many (their full-resolution areas may come out in another order).
+  // Candidates: with merging, every component whose sampled pixels stand for at least half of
+  // min_area (the largest kMaxPieces); without, the one with the most sampled pixels and up to two
+  // others with at least half as many (their full-resolution areas may come out in another order).
   std::vector<int>& score = row_start_;
   score.assign(n, 0);
   for (int i = 0; i < n; ++i) score[parent_[i]] += cell_runs_[i].pixels;
-  int cand[3] = {-1, -1, -1};
+  const int min_px = minAreaPixels(w, h);
+  std::vector<int>& cand = stack_;  // growFrom uses stack_ too: copy the candidates out first
+  cand.clear();
   for (int i = 0; i < n; ++i) {
-    if (parent_[i] != i) continue;
-    for (int j = 0; j < 3; ++j) {
-      if (cand[j] < 0 || score[i] > score[cand[j]]) {
-        for (int m = 2; m > j; --m) cand[m] = cand[m - 1];
-        cand[j] = i;
-        break;
-      }
-    }
+    if (parent_[i] == i && score[i] > 0) cand.push_back(i);
   }
-  Accum best;
-  for (int j = 0; j < 3; ++j) {
-    if (cand[j] < 0 || 2 * score[cand[j]] < score[cand[0]]) break;
-    Accum acc;
-    row_counts_[j].assign(h, 0);
-    acc.rows = row_counts_[j].data();
-    growFrom(image, e, k, cand[j], static_cast<uint8_t>(j + 1), acc);
-    if (acc.n > best.n) best = acc;
+  std::stable_sort(cand.begin(), cand.end(), [&score](int a, int b) { return score[a] > score[b]; });
+  std::vector<int>& grow = grow_;
+  grow.clear();
+  const bool merge = config_.merge_gap > 0.0;
+  for (size_t j = 0; j < cand.size() && static_cast<int>(grow.size()) < (merge ? kMaxPieces : 3); ++j) {
+    if (merge ? 2 * static_cast<int64_t>(score[cand[j]]) * k < min_px : 2 * score[cand[j]] < score[cand[0]]) break;
+    grow.push_back(cand[j]);
   }
+  accs_.assign(grow.size(), Accum());
+  reserveRows(static_cast<int>(grow.size()) + 1, h);
+  for (size_t j = 0; j < grow.size(); ++j) {
+    rowsFor(accs_[j], static_cast<int>(j) + 1, h);
+    growFrom(image, e, k, grow[j], static_cast<uint8_t>(j + 1), accs_[j]);
+  }
+  return finish(w, h);
+}
+
+bool BlobTracker::fringeLike(const Accum& a, int width) const {
+  if (a.min_x == 0 || a.max_x == width - 1) return false;  // cut by the image's side: part of the target
+  int64_t extent = 0;
+  for (int y = a.min_y; y <= a.max_y; ++y) {
+    if (a.rows[y] > 0) extent += a.row_x1[y] - a.row_x0[y] + 1;
+  }
+  // A line of at most 3 rows, or a hollow ring or scatter (less than 40 % of the span of its rows). A
+  // thin sliver stays: the target beside an occluder that hides all but its edge.
+  return a.max_y - a.min_y < 3 || 10 * a.n < 4 * extent;
+}
+
+Detection BlobTracker::finish(int w, int h) {
+  // Pieces: the candidates of at least min_area, the largest first (candidate order among equals);
+  // with merging, not the thin lines, slivers and rings that colour fringes and JPEG ringing make.
+  const bool merge = config_.merge_gap > 0.0;
+  const int min_px = minAreaPixels(w, h);
+  pieces_.clear();
+  piece_acc_.clear();
+  for (size_t j = 0; j < accs_.size(); ++j) {
+    const Accum& a = accs_[j];
+    if (a.n < min_px || (merge && fringeLike(a, w))) continue;
+    pieces_.push_back(Piece{a.min_x, a.min_y, a.max_x, a.max_y, a.n});
+    piece_acc_.push_back(static_cast<int>(j));
+  }
+  std::vector<int>& order = stack_;
+  order.resize(pieces_.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [this](int a, int b) { return pieces_[a].n > pieces_[b].n; });
+  sorted_pieces_.clear();
+  sorted_acc_.clear();
+  for (int i : order) {
+    sorted_pieces_.push_back(pieces_[i]);
+    sorted_acc_.push_back(piece_acc_[i]);
+  }
+  pieces_.swap(sorted_pieces_);
+  piece_acc_.swap(sorted_acc_);
+  if (!merge && pieces_.size() > 1) pieces_.resize(1);
   Detection d;
   d.image_width = w;
   d.image_height = h;
-  if (best.n > 0 && best.n >= minAreaPixels(w, h)) best.toDetection(d, config_.size_min_row_pixels);
+  if (!pieces_.empty()) {
+    const int best = groupPieces();
+    Accum all;
+    rowsFor(all, 0, h);
+    int count = 0;
+    for (size_t p = 0; p < pieces_.size(); ++p) {
+      if (group_[p] != best) continue;
+      all.add(accs_[piece_acc_[p]]);
+      ++count;
+    }
+    all.toDetection(d, config_.size_min_row_pixels, merge);
+    d.pieces = count;
+  }
   normaliseDetection(d);
   return d;
 }

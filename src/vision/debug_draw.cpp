@@ -44,7 +44,8 @@ void drawDebugImage(const cv::Mat& image, Encoding encoding, const Detection& d,
   }
 
   char text[64];
-  std::snprintf(text, sizeof(text), "%d %s", state, stateShortName(state));
+  if (d.pieces > 1) std::snprintf(text, sizeof(text), "%d %s (%d pieces)", state, stateShortName(state), d.pieces);
+  else std::snprintf(text, sizeof(text), "%d %s", state, stateShortName(state));
   int base = 0;
   const cv::Size ts = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font, thick, &base);
   cv::rectangle(out, cv::Rect(0, 0, ts.width + 6, ts.height + base + 6), cv::Scalar(0, 0, 0), cv::FILLED);

@@ -441,6 +441,7 @@ TEST(AgreementWithPlainPipeline, IdenticalAtFullResolution) {
   std::mt19937_64 rng(3), noise(4);
   TrackerConfig c;
   c.subsample = 1;
+  c.merge_gap = 0.0;  // the largest piece alone, the mean of its pixels: the plain pipeline's answer
   BlobTracker fast(c);
   PlainHsvTracker plain(c);
   for (int i = 0; i < 300; ++i) {
@@ -453,6 +454,39 @@ TEST(AgreementWithPlainPipeline, IdenticalAtFullResolution) {
                  "scene " + std::to_string(i) + " at " + std::to_string(size.width));
     }
   }
+}
+
+TEST(AgreementWithPlainPipeline, OneRunPerRowGivesThePlainAnswerWithMergingOn) {
+  // The default (pieces merged, rows filled) changes nothing for a blob with one run of the colour per
+  // row: every clean synthetic scene whose target is not split. Noisy ones differ only in the centre,
+  // where noise left a gap inside a row, by a fraction of a pixel.
+  std::mt19937_64 rng(3), noise(4);
+  TrackerConfig c;
+  c.subsample = 1;
+  BlobTracker fast(c);
+  PlainHsvTracker plain(c);
+  int one_piece = 0;
+  for (int i = 0; i < 300; ++i) {
+    SyntheticScene s = randomSyntheticScene(rng);
+    if (i % 3 == 0) s.noise_stddev = 10;
+    cv::Mat img;
+    renderSyntheticScene(s, 160, 120, img, &noise);
+    const Detection a = fast.detect(img, Encoding::Bgr8), b = plain.detect(img, Encoding::Bgr8);
+    if (a.pieces > 1) continue;  // an obstacle in front of the target's middle: merged (test_blob_tracker_pieces)
+    // The target's top rows peeking over a lower obstacle, as a line of 3 rows or fewer, are taken for a
+    // colour fringe (test_blob_tracker_pieces ThinLinesAndSparseRingsAlongItStayOut).
+    if (b.visible && b.bbox.height <= 3) continue;
+    ++one_piece;
+    const std::string what = "scene " + std::to_string(i);
+    EXPECT_EQ(a.visible, b.visible) << what;
+    EXPECT_EQ(a.area, b.area) << what;
+    EXPECT_EQ(a.bbox, b.bbox) << what;
+    EXPECT_DOUBLE_EQ(a.size_measure, b.size_measure) << what;
+    EXPECT_NEAR(a.cx, b.cx, s.noise_stddev > 0 ? 0.1 : 1e-9) << what;
+    EXPECT_NEAR(a.cy, b.cy, s.noise_stddev > 0 ? 0.1 : 1e-9) << what;
+    EXPECT_EQ(stateOf(a), stateOf(b)) << what;
+  }
+  EXPECT_GT(one_piece, 250);
 }
 
 TEST(AgreementWithPlainPipeline, CoarsePassAgreesOnTheState) {

@@ -91,7 +91,7 @@ class TrackerRos {
 
   // Statistics since the last diagnostics report, and totals.
   uint64_t frames_ = 0, frames_unseen_ = 0, frames_dropped_ = 0;
-  uint64_t window_frames_ = 0, window_unseen_ = 0;
+  uint64_t window_frames_ = 0, window_unseen_ = 0, window_pieces_ = 0;
   double window_time_sum_ = 0.0, window_time_max_ = 0.0;
 };
 

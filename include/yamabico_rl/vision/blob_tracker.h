@@ -2,7 +2,21 @@
 /**
  * @file blob_tracker.h
  * @brief Finds the yellow target in a camera image: colour threshold, connected components, the
- * largest blob above a minimum area. ROS-free (OpenCV only).
+ * pieces that make up one target taken together, the largest such target above a minimum area.
+ * ROS-free (OpenCV only).
+ *
+ * One target from its pieces (merge_gap > 0, the default): on a camera's images the target's colour
+ * often comes in several connected pieces: a glossy highlight (bright, unsaturated) splits it into a
+ * left and a right piece, an occluder of another colour across it into a top and a bottom piece, JPEG
+ * blocks at the image edge chip bits off. Every piece of at least min_area is found; two pieces (or
+ * groups of them) are one target when they lie side by side, sharing at least merge_overlap of the
+ * taller one's rows, or one above the other, sharing that much of the wider one's columns, with a gap
+ * of at most merge_gap of their joint height between them. The target is the group with the most
+ * pixels. Its centre is the centroid of its silhouette with every row filled from its leftmost to its
+ * rightmost pixel (so a highlight stripe or a thin pole inside it does not pull the centre aside);
+ * area, box and size are those of its pixels. A single blob with one run of the colour per row (the
+ * simulator's target unless the obstacle stands in front of its middle) gives exactly the plain
+ * pipeline's numbers. See docs/TRACKER.md.
  *
  * Two implementations with the same output:
  *  - BlobTracker, the fast one used by the node and the trainer. The colour test is an exact
@@ -28,6 +42,7 @@
  */
 #include <opencv2/core.hpp>
 
+#include <climits>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,16 +59,17 @@ struct Detection {
   bool visible = false;      //!< a blob of the target's colour with at least min_area was found
   int image_width = 0;       //!< [px]
   int image_height = 0;      //!< [px]
-  double cx = 0.0;           //!< [px] centroid column: mean of the blob's pixel column indices
-  double cy = 0.0;           //!< [px] centroid row: mean of the blob's pixel row indices
+  double cx = 0.0;           //!< [px] centroid column of the blob's pixels, each row filled (see the file comment)
+  double cy = 0.0;           //!< [px] centroid row, the same way
   cv::Rect bbox;             //!< [px] bounding box (x, y, width, height) of the blob's pixels
-  int area = 0;              //!< [px] number of pixels in the blob
+  int area = 0;              //!< [px] number of pixels in the blob (all its pieces)
   int size_height = 0;       //!< [px] span of the rows with at least size_min_row_pixels pixels (usually bbox.height)
   double size_measure = 0.0; //!< [-] size_height / image_height: the quantity the size state is cut on
   double cx_norm = 0.0;      //!< [-] (cx + 0.5) / image_width: 0 left edge, 1 right edge
   double cy_norm = 0.0;      //!< [-] (cy + 0.5) / image_height: 0 top edge, 1 bottom edge
   double area_norm = 0.0;    //!< [-] area / (image_width * image_height)
   cv::Rect2d bbox_norm;      //!< [-] bbox divided by the image size (x, w by width; y, h by height)
+  int pieces = 0;            //!< connected pieces of the colour taken together as the target (1: one blob)
 };
 
 /** @brief Fills the normalised fields and the size measure from the pixel ones (size_height included). */
@@ -100,7 +116,28 @@ class BlobTracker {
     int x0, x1;  // [x0, x1) in pixels (k = 1) or grid cells (k > 1)
     int pixels;  // pixels of the colour the run stands for
   };
-  struct Accum;
+  /** Pixel count, moments, box and per-row extents of a piece (or of the target's pieces together). */
+  struct Accum {
+    int64_t n = 0, sx = 0, sy = 0;
+    int min_x = INT_MAX, max_x = -1, min_y = INT_MAX, max_y = -1;
+    // Per image row (image height entries, in the tracker's row scratch): pixels, leftmost and
+    // rightmost pixel. Only `rows` is zeroed; row_x0 / row_x1 are valid where rows[y] > 0.
+    int* rows = nullptr;
+    int* row_x0 = nullptr;
+    int* row_x1 = nullptr;
+
+    void addRow(int y, int x0, int x1, int64_t len);  // len pixels within [x0, x1] (inclusive) of row y
+    void addRun(int y, int x0, int x1);               // pixels [x0, x1) of row y
+    void addBlock(int x0, int y0, int x1, int y1);    // the whole block [x0, x1) x [y0, y1)
+    void add(const Accum& o);                         // another piece's pixels
+    /** @param fill centre of the silhouette with each row filled between its outermost pixels */
+    void toDetection(Detection& d, int min_row_pixels, bool fill) const;
+  };
+  /** A connected piece of the colour: its box (inclusive) and pixel count. */
+  struct Piece {
+    int x0, y0, x1, y1;
+    int64_t n;
+  };
   Detection detectFull(const cv::Mat& image, Encoding e);
   Detection detectCoarse(const cv::Mat& image, Encoding e, int k);
   /** Appends the runs of the colour on image row y (pixel units). */
@@ -110,6 +147,22 @@ class BlobTracker {
   /** Adds the block's pixels of the colour; returns which borders hold one (kTop, kBottom, ...). */
   unsigned addBlockPixels(const cv::Mat& image, Encoding e, int x0, int y0, int x1, int y1, Accum& acc) const;
   void growFrom(const cv::Mat& image, Encoding e, int k, int root, uint8_t mark, Accum& acc);
+  /** Whether two pieces (or groups' boxes) are parts of one target (merge_gap, merge_overlap). */
+  bool joinable(const Piece& a, const Piece& b) const;
+  /** Whether two pieces share most rows with at most merge_gap * gap_scale columns between them. */
+  bool sideBySide(const Piece& a, const Piece& b, double gap_scale) const;
+  /** Groups pieces_ into targets; fills group_ (each piece's group, the index of its largest piece)
+   *  and returns the group with the most pixels. */
+  int groupPieces();
+  /** Makes room for `slots` row scratch slots of `h` rows (before any rowsFor: they point into it). */
+  void reserveRows(int slots, int h);
+  /** Points acc's row arrays at scratch slot `slot` (zeroed counts for `h` rows). */
+  void rowsFor(Accum& acc, int slot, int h);
+  /** True for a colour fringe or JPEG ringing rather than a part of the target: a line of at most
+   *  3 rows, or a hollow ring or scatter, not at the image's left or right side. */
+  bool fringeLike(const Accum& a, int width) const;
+  /** From the candidates in accs_: the pieces, their grouping, the target's detection. */
+  Detection finish(int w, int h);
 
   TrackerConfig config_;
   HsvThreshold threshold_;
@@ -123,7 +176,14 @@ class BlobTracker {
   std::vector<uint8_t> full_;     // (gh + 2) x (gw + 2): the whole segment has the colour
   std::vector<uint8_t> visited_;  // gh x gw
   std::vector<int> stack_;
-  std::vector<int> row_counts_[3];  // pixels per image row of each candidate blob
+  std::vector<int> row_scratch_;    // per slot: pixels, leftmost and rightmost pixel per image row
+  std::vector<Accum> accs_;         // candidate pieces (grown or labelled), each with its row slot
+  std::vector<Piece> pieces_, sorted_pieces_;
+  std::vector<int> piece_acc_, sorted_acc_;  // piece -> index in accs_
+  std::vector<int> grow_;           // coarse components to grow
+  std::vector<int> piece_of_;       // run root -> index in pieces_, or -1
+  std::vector<int> group_;          // piece -> group id
+  std::vector<Piece> group_boxes_;
 };
 
 /**

@@ -2,7 +2,8 @@
 /**
  * @file debug_draw.h
  * @brief The tracker's debug image: the camera image with the blob's pixels tinted, its box, its
- * centroid, the position thresholds and the vision state written on it. ROS-free (OpenCV only).
+ * centroid, the position thresholds and the vision state written on it (with the number of pieces
+ * when the target was found in several). ROS-free (OpenCV only).
  */
 #include <opencv2/core.hpp>
 

@@ -32,6 +32,16 @@ struct TrackerConfig {
    *  a stray pixel of the colour touching the blob (camera noise) must not make it taller. Not applied
    *  (taken as 1) when the blob's widest row has fewer than 4 times this many pixels. */
   int size_min_row_pixels = 2;
+  /** [-] pieces of the colour are taken as one target when they lie side by side (sharing rows) or one
+   *  above the other (sharing columns) with a gap of at most this fraction of their joint height: a
+   *  highlight, an occluder or JPEG blocks split the target, a separate object lies farther away. The
+   *  centre is then that of the pieces' silhouette with each row filled from its leftmost to its
+   *  rightmost pixel. 0: the largest piece alone and the mean of its pixels (the plain pipeline). */
+  double merge_gap = 0.3;
+  /** [-] pieces side by side must share at least this fraction of the taller one's rows; pieces one
+   *  above the other this fraction of the wider one's columns (so a farther, smaller object beside the
+   *  target is not taken for a part of it) */
+  double merge_overlap = 0.6;
   VisionStateConfig state;  //!< position and size thresholds, default lost side
 
   template <class V>
@@ -46,6 +56,10 @@ struct TrackerConfig {
     v("subsample", subsample, 0, 16, "[px] coarse grid step; 0 = automatic, 1 = full resolution");
     v("size_min_row_pixels", size_min_row_pixels, 1, 64,
       "[px] rows with fewer pixels do not count for the blob's height");
+    v("merge_gap", merge_gap, 0.0, 1.0,
+      "[-] largest gap between pieces of one target, as a fraction of their joint height; 0 = the largest piece alone");
+    v("merge_overlap", merge_overlap, 0.0, 1.0,
+      "[-] rows (side by side) or columns (one above the other) pieces of one target must share");
     state.visit(v);
   }
 
