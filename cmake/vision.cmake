@@ -14,31 +14,36 @@ add_executable(target_tracker src/nodes/target_tracker_node.cpp)
 target_link_libraries(target_tracker yamabico_tracker_ros)
 
 # Tools behind ./yamabico: track (images -> JSON), bench tracker (speed), bench vision_accuracy
-# (simulator images against the simulator's geometry).
+# (simulator images against the simulator's geometry), bench camera (camera-like images against their
+# ground truth).
 add_executable(yamabico_track src/tools/track.cpp)
 target_link_libraries(yamabico_track yamabico_vision yamabico_common)
 add_executable(yamabico_bench_tracker src/tools/bench_tracker.cpp)
 target_link_libraries(yamabico_bench_tracker yamabico_vision yamabico_sim_core yamabico_common)
 add_executable(yamabico_bench_vision_accuracy src/tools/eval_tracker.cpp)
 target_link_libraries(yamabico_bench_vision_accuracy yamabico_vision yamabico_sim_core)
-foreach(t yamabico_track yamabico_bench_tracker yamabico_bench_vision_accuracy)
+add_executable(yamabico_bench_camera src/tools/bench_camera.cpp)
+target_link_libraries(yamabico_bench_camera yamabico_vision yamabico_sim_core)
+foreach(t yamabico_track yamabico_bench_tracker yamabico_bench_vision_accuracy yamabico_bench_camera)
   target_compile_definitions(${t} PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
 install(TARGETS yamabico_vision yamabico_tracker_ros
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-yamabico_install_programs(target_tracker yamabico_track yamabico_bench_tracker yamabico_bench_vision_accuracy)
+yamabico_install_programs(target_tracker yamabico_track yamabico_bench_tracker yamabico_bench_vision_accuracy
+                          yamabico_bench_camera)
 
 # Unit tests (no ROS master).
 yamabico_add_gtest(test_blob_tracker test/unit/test_blob_tracker.cpp yamabico_vision)
 yamabico_add_gtest(test_blob_tracker_pieces test/unit/test_blob_tracker_pieces.cpp yamabico_vision)
+yamabico_add_gtest(test_camera_like_scene test/unit/test_camera_like_scene.cpp yamabico_vision)
 yamabico_add_gtest(test_blob_tracker_config test/unit/test_blob_tracker_config.cpp yamabico_vision yamabico_common)
 yamabico_add_gtest(test_vision_state test/unit/test_vision_state.cpp yamabico_vision)
 if(TARGET test_blob_tracker_config)
   target_compile_definitions(test_blob_tracker_config PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
-foreach(t test_blob_tracker test_blob_tracker_pieces)
+foreach(t test_blob_tracker test_blob_tracker_pieces test_camera_like_scene)
   if(TARGET ${t})
     target_link_libraries(${t} ${OpenCV_LIBS})
   endif()
