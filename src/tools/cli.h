@@ -38,6 +38,7 @@ class Args {
         } else if (with_value.count(key)) {
           if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
           values_[key] = argv[++i];
+          all_[key].push_back(values_[key]);
         } else {
           throw UsageError("unknown option " + a);
         }
@@ -47,6 +48,11 @@ class Args {
     }
   }
   bool has(const std::string& k) const { return values_.count(k) > 0; }
+  /** @brief Every value of an option given more than once, in order (str() is the last one). */
+  std::vector<std::string> all(const std::string& k) const {
+    auto it = all_.find(k);
+    return it == all_.end() ? std::vector<std::string>() : it->second;
+  }
   std::string str(const std::string& k, const std::string& fallback = "") const {
     auto it = values_.find(k);
     return it == values_.end() ? fallback : it->second;
@@ -77,6 +83,7 @@ class Args {
 
  private:
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_;
   std::vector<std::string> positional_;
 };
 
