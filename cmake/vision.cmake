@@ -39,6 +39,7 @@ yamabico_install_programs(target_tracker yamabico_track yamabico_bench_tracker y
 yamabico_add_gtest(test_blob_tracker test/unit/test_blob_tracker.cpp yamabico_vision)
 yamabico_add_gtest(test_blob_tracker_pieces test/unit/test_blob_tracker_pieces.cpp yamabico_vision)
 yamabico_add_gtest(test_camera_like_scene test/unit/test_camera_like_scene.cpp yamabico_vision)
+yamabico_add_gtest(test_image_input test/unit/test_image_input.cpp yamabico_vision)
 yamabico_add_gtest(test_colour_calibration test/unit/test_colour_calibration.cpp yamabico_vision yamabico_common)
 if(TARGET test_colour_calibration)
   # It also runs `yamabico_track --calibrate` end to end.
@@ -50,7 +51,7 @@ yamabico_add_gtest(test_vision_state test/unit/test_vision_state.cpp yamabico_vi
 if(TARGET test_blob_tracker_config)
   target_compile_definitions(test_blob_tracker_config PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
-foreach(t test_blob_tracker test_blob_tracker_pieces test_camera_like_scene test_colour_calibration)
+foreach(t test_blob_tracker test_blob_tracker_pieces test_camera_like_scene test_colour_calibration test_image_input)
   if(TARGET ${t})
     target_link_libraries(${t} ${OpenCV_LIBS})
   endif()

@@ -4,6 +4,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <algorithm>
+#include <iomanip>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 #include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
 #include "yamabico_rl/vision/debug_draw.h"
+#include "yamabico_rl/vision/image_input.h"
 
 namespace yamabico_rl {
 
@@ -220,28 +222,24 @@ bool TrackerRos::resetMemory(std_srvs::Empty::Request&, std_srvs::Empty::Respons
 
 void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& msg) {
   rate_status_->tick();
-  vision::Encoding encoding;
+  // bgr8 / rgb8 as they are (a read-only view, no copy); yuv422, yuyv, bgra8, rgba8 converted; mono,
+  // Bayer and the rest dropped with the reason (vision/image_input.h).
+  vision::TrackerImage input;
   try {
-    encoding = vision::parseEncoding(msg->encoding);
+    input = vision::toTrackerImage(msg->data.data(), msg->data.size(), static_cast<int>(msg->width),
+                                   static_cast<int>(msg->height), msg->step, msg->encoding, converted_);
   } catch (const std::invalid_argument& e) {
     ROS_ERROR_THROTTLE(5.0, "%s: %s; image dropped", nh_priv_.getNamespace().c_str(), e.what());
     std::lock_guard<std::mutex> lock(mutex_);
     ++frames_dropped_;
+    last_drop_reason_ = e.what();
     return;
   }
-  const size_t row_bytes = static_cast<size_t>(msg->width) * 3;
-  if (msg->width == 0 || msg->height == 0 || msg->step < row_bytes ||
-      msg->data.size() < static_cast<size_t>(msg->step) * msg->height) {
-    ROS_ERROR_THROTTLE(5.0, "%s: malformed %s image (%ux%u, step %u, %zu data bytes); image dropped",
-                       nh_priv_.getNamespace().c_str(), msg->encoding.c_str(), msg->width, msg->height, msg->step,
-                       msg->data.size());
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++frames_dropped_;
-    return;
+  if (input.converted) {
+    ROS_INFO_ONCE("%s: converting %s images to bgr8", nh_priv_.getNamespace().c_str(), msg->encoding.c_str());
   }
-  // A read-only view of the message's pixels (no copy).
-  const cv::Mat image(static_cast<int>(msg->height), static_cast<int>(msg->width), CV_8UC3,
-                      const_cast<uint8_t*>(msg->data.data()), msg->step);
+  const cv::Mat& image = input.image;
+  const vision::Encoding encoding = input.encoding;
 
   std::lock_guard<std::mutex> lock(mutex_);
   const ros::WallTime t0 = ros::WallTime::now();
@@ -255,6 +253,7 @@ void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& msg) {
 
   ++frames_;
   ++window_frames_;
+  last_image_wall_ = ros::WallTime::now();
   if (!d.visible) {
     ++frames_unseen_;
     ++window_unseen_;
@@ -274,9 +273,15 @@ void TrackerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const double mean_ms = window_frames_ ? 1e3 * window_time_sum_ / window_frames_ : 0.0;
   const double unseen = window_frames_ ? static_cast<double>(window_unseen_) / window_frames_ : 0.0;
   if (frames_dropped_ > 0 && frames_ == 0) {
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "every image dropped (wrong encoding or malformed)");
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "every image dropped: " + last_drop_reason_);
   } else if (window_frames_ == 0) {
-    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no image since the last report");
+    // The camera stopped (or never started): q_policy stops the robot when its states stop coming.
+    std::ostringstream os;
+    os << "no image on " << nh_.resolveName(names::kCameraImage);
+    if (!last_image_wall_.isZero()) os << " for " << std::fixed << std::setprecision(1)
+                                       << (ros::WallTime::now() - last_image_wall_).toSec() << " s";
+    else os << " yet";
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, os.str());
   } else if (window_unseen_ == window_frames_) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "target not in view");
   } else {
@@ -291,6 +296,9 @@ void TrackerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("frames total", frames_);
   stat.add("frames without target total", frames_unseen_);
   stat.add("frames dropped total (encoding / malformed)", frames_dropped_);
+  stat.add("last dropped image", last_drop_reason_.empty() ? std::string("none") : last_drop_reason_);
+  stat.add("seconds since the last image",
+           last_image_wall_.isZero() ? -1.0 : (ros::WallTime::now() - last_image_wall_).toSec());
   stat.add("lost side memory", vision::lostSideName(state_.lostSide()));
   window_frames_ = window_unseen_ = window_pieces_ = 0;
   window_time_sum_ = window_time_max_ = 0.0;

@@ -15,6 +15,8 @@
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/TargetObservation.h"
 #include "yamabico_rl/vision/synthetic_scene.h"
+
+#include <opencv2/core.hpp>
 #include "yamabico_rl/vision/vision_state.h"
 
 using yamabico_rl::TargetObservation;
@@ -184,6 +186,57 @@ TEST_F(TrackerNode, WrongEncodingIsDroppedAndTheNodeGoesOn) {
   EXPECT_EQ(rgb.position, "left");
   EXPECT_EQ(by_stamp_.count(bad.toNSec()), 0u);
   EXPECT_EQ(by_stamp_.count(malformed.toNSec()), 0u);
+}
+
+TEST_F(TrackerNode, YuvImagesAreConvertedAndMonoIsRefusedSayingWhy) {
+  // A UYVY ("yuv422") image of a target on the left: converted, found on the left.
+  cv::Mat bgr;
+  vision::renderSyntheticScene(target(0.2, 0.5), 320, 240, bgr);
+  sensor_msgs::ImagePtr yuv(new sensor_msgs::Image);
+  yuv->header.stamp = nextStamp();
+  yuv->width = 320;
+  yuv->height = 240;
+  yuv->encoding = "yuv422";
+  yuv->step = 640;
+  yuv->data.resize(640 * 240);
+  for (int y = 0; y < 240; ++y) {
+    for (int x = 0; x < 320; x += 2) {
+      double yy[2], u = 0, v = 0;
+      for (int i = 0; i < 2; ++i) {
+        const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x + i);
+        yy[i] = 16 + 0.257 * p[2] + 0.504 * p[1] + 0.098 * p[0];
+        u += 0.5 * (128 - 0.148 * p[2] - 0.291 * p[1] + 0.439 * p[0]);
+        v += 0.5 * (128 + 0.439 * p[2] - 0.368 * p[1] - 0.071 * p[0]);
+      }
+      uint8_t* o = &yuv->data[y * 640 + 2 * x];
+      o[0] = cv::saturate_cast<uint8_t>(u), o[1] = cv::saturate_cast<uint8_t>(yy[0]);
+      o[2] = cv::saturate_cast<uint8_t>(v), o[3] = cv::saturate_cast<uint8_t>(yy[1]);
+    }
+  }
+  image_pub_.publish(yuv);
+  ASSERT_TRUE(waitFor([&] { return by_stamp_.count(yuv->header.stamp.toNSec()) > 0; }));
+  const TargetObservation& o = by_stamp_[yuv->header.stamp.toNSec()];
+  EXPECT_TRUE(o.visible);
+  EXPECT_EQ(o.position, "left");
+  EXPECT_EQ(o.size, "medium");
+  // mono8 is dropped, and the diagnostics say why.
+  std::map<std::string, std::string> values;
+  ros::Subscriber sub = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& a) {
+        for (const auto& s : a->status) {
+          if (s.name.find("target_tracker") == std::string::npos) continue;
+          for (const auto& kv : s.values) values[kv.key] = kv.value;
+        }
+      });
+  sensor_msgs::ImagePtr mono = makeImage(target(0.5, 0.5), nextStamp());
+  mono->encoding = "mono8";
+  mono->step = 320;
+  mono->data.resize(320 * 240);
+  image_pub_.publish(mono);
+  EXPECT_TRUE(waitFor([&] { return values["last dropped image"].find("'mono8' has no colour") != std::string::npos; },
+                      15.0))
+      << values["last dropped image"];
+  EXPECT_EQ(by_stamp_.count(mono->header.stamp.toNSec()), 0u);
 }
 
 TEST_F(TrackerNode, EpisodeEventResetsTheLostSide) {

@@ -5,14 +5,17 @@
  * state out. A thin wrapper over vision::BlobTracker and vision::VisionState.
  *
  * Topics (relative, remap as needed):
- *  - in  `camera/image_raw` (sensor_msgs/Image via image_transport; bgr8 or rgb8, anything else is
- *    dropped with a throttled error)
+ *  - in  `camera/image_raw` (sensor_msgs/Image via image_transport; bgr8 or rgb8 as they are;
+ *    yuv422 / yuyv / bgra8 / rgba8 converted; mono, Bayer and the rest dropped with a throttled error
+ *    saying why, see vision/image_input.h)
  *  - in  `episode` (yamabico_rl/EpisodeEvent): each event resets the lost-side memory, as the
  *    in-process trainer does at the start of each episode
  *  - out `target/observation` (yamabico_rl/TargetObservation), header = the image's header
  *  - out `target/debug_image` (sensor_msgs/Image, bgr8): blob, box, centroid and state drawn;
  *    computed only while someone subscribes
- *  - out `/diagnostics`: input rate, processing time, frames without the target, dropped frames
+ *  - out `/diagnostics`: input rate, processing time, frames without the target, dropped frames and
+ *    why the last one was, seconds since the last image (WARN "no image on ... for N s" when the
+ *    camera stops)
  * Private parameters: every key of config/tracker.yaml (also dynamic_reconfigure), plus
  * `queue_size` (image queue, default 5), `min_rate` / `max_rate` [Hz] (expected input rate for the
  * diagnostics, default 1 and 100), `image_transport` (transport hint, default raw).
@@ -88,6 +91,9 @@ class TrackerRos {
   std::unique_ptr<diagnostic_updater::FrequencyStatus> rate_status_;
   ros::WallTimer diagnostics_timer_;
   cv::Mat debug_image_;
+  cv::Mat converted_;  // the last image converted to bgr8 (yuv422, bgra8, ...)
+  std::string last_drop_reason_;
+  ros::WallTime last_image_wall_;
 
   // Statistics since the last diagnostics report, and totals.
   uint64_t frames_ = 0, frames_unseen_ = 0, frames_dropped_ = 0;
