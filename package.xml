@@ -35,9 +35,9 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>rosbag_storage</depend>
+  <depend>camera_info_manager</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
-  <exec_depend>image_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>roslaunch</exec_depend>
 

@@ -4,9 +4,10 @@
        ./yamabico robot emulate:=true      the same graph against the base emulator: no robot needed
      yamabico_base           RS232C driver: wheel_cmd -> the base; odom (+ tf), sonar, sonar/range_N,
                              /diagnostics <- the base (docs/PROTOCOL.md); command watchdog, reconnection
-     camera                  image_publisher (ROS image_pipeline) opening camera_device (a V4L device, a
-                             video file or an image) -> camera/image_raw; with emulate:=true the emulator's
-                             rendered camera instead
+     camera                  the camera node (launch/camera.launch) on camera_device (a V4L device, a
+                             video file, a folder of images or an image) -> camera/image_raw and
+                             camera/camera_info; when its frames stop, q_policy stops the robot and
+                             /diagnostics say why; with emulate:=true the emulator's rendered camera instead
      yamabico_base_emulator  (emulate:=true) the base on a pty, driving the simulated robot: the simulated
                              world's sonar, encoders, camera, ground truth and episode events
      robot_state_publisher   base_link -> sonar_N, camera_link (URDF from config/sim.yaml)
@@ -23,8 +24,11 @@
   <arg name="emulate" default="false" doc="run against yamabico_base_emulator instead of the robot"/>
   <arg name="port" default="/dev/ttyUSB0" doc="the base's serial device (ignored with emulate:=true)"/>
   <arg name="baud" default="115200" doc="baud rate, 8N1"/>
-  <arg name="camera_device" default="/dev/video0" doc="camera: a video device, a video file or an image file"/>
+  <arg name="camera_device" default="/dev/video0" doc="camera: a V4L device (/dev/videoN or N), a video file, a folder of images or an image"/>
   <arg name="camera_rate" default="5" doc="[Hz] camera frames = decisions: 1 / control_period of the policy's training (sim.yaml)"/>
+  <arg name="camera_loop" default="true" doc="a video file or folder: start again at the end (false: the frames stop, and so does the robot)"/>
+  <arg name="camera_info_url" default="" doc="the camera's calibration (file:///path.yaml); empty: the nominal 60 deg pinhole"/>
+  <arg name="tracker_config" default="$(find yamabico_rl)/config/tracker.yaml" doc="the tracker's parameters, e.g. the tracker_calibrated.yaml of ./yamabico track --calibrate"/>
   <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
   <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
@@ -65,18 +69,21 @@
     <arg name="output" value="$(arg output)"/>
   </include>
 
-  <!-- The camera: a maintained driver (image_pipeline's image_publisher) on the robot. -->
-  <node unless="$(arg emulate)" pkg="image_publisher" type="image_publisher" name="camera" output="$(arg output)"
-        args="$(arg camera_device)">
-    <param name="publish_rate" value="$(arg camera_rate)"/>
-    <param name="frame_id" value="camera_optical_frame"/>
-  </node>
+  <!-- The camera on the robot: a V4L device, or a recorded video or folder of images to replay. -->
+  <include unless="$(arg emulate)" file="$(find yamabico_rl)/launch/camera.launch">
+    <arg name="source" value="$(arg camera_device)"/>
+    <arg name="rate" value="$(arg camera_rate)"/>
+    <arg name="loop" value="$(arg camera_loop)"/>
+    <arg name="camera_info_url" value="$(arg camera_info_url)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
 
   <!-- Perception and policy: here, or on remote_host. -->
   <group>
     <machine if="$(eval remote_host != '')" name="workstation" address="$(arg remote_host)" user="$(arg remote_user)"
              env-loader="$(arg env_loader_used)" default="true"/>
     <include file="$(find yamabico_rl)/launch/tracker.launch">
+      <arg name="config" value="$(arg tracker_config)"/>
       <arg name="output" value="$(arg output)"/>
     </include>
     <node pkg="yamabico_rl" type="sonar_quantizer" name="sonar_quantizer" output="$(arg output)" required="true">
