@@ -8,7 +8,9 @@
 // one with the robot facing the target at 0.5 .. 3 m, as yamabico_bench_vision_accuracy does),
 // rendered by sim::CameraModel at each resolution; then the same with the camera's pixel noise of
 // SIGMA (default 8), standing for real camera images. --source synthetic uses the tracker's own
-// synthetic scenes instead (barrel-shaped target, occluders, non-yellow distractors). Each tracker
+// synthetic scenes instead (barrel-shaped target, occluders, non-yellow distractors); --source camera
+// the camera-like images of vision/camera_like_scene.h (held-out split; highlights, occluders, casts,
+// blur, noise, JPEG: no flat colours to skip, and no second, noisy pass). Each tracker
 // runs over all frames once per round, alternating; the figure is the median round. Progress on
 // stderr, one JSON object on the last line of stdout.
 #include <opencv2/core.hpp>
@@ -28,6 +30,7 @@
 #include "yamabico_rl/sim/camera_model.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/vision/blob_tracker.h"
+#include "yamabico_rl/vision/camera_like_scene.h"
 #include "yamabico_rl/vision/synthetic_scene.h"
 #include "yamabico_rl/vision/vision_state.h"
 
@@ -100,13 +103,14 @@ nlohmann::json benchSet(const std::vector<cv::Mat>& frames, const TrackerConfig&
 }  // namespace
 
 static const char* kUsage =
-    "usage: yamabico bench tracker [--frames N] [--rounds R] [--seed S] [--noise SIGMA] [--source sim|synthetic]\n"
+    "usage: yamabico bench tracker [--frames N] [--rounds R] [--seed S] [--noise SIGMA] [--source sim|synthetic|camera]\n"
     "                              [--config TRACKER_YAML] [--sim-config SIM_YAML]\n"
     "  --frames N     distinct random frames per resolution (default 300)\n"
     "  --rounds R     timed rounds per tracker, alternating; the median counts (default 7)\n"
     "  --seed S       seed of the scenes and the noise (default 1)\n"
     "  --noise SIGMA  Gaussian noise of the second, noisy set of frames; 0 skips it (default 8)\n"
-    "  --source S     sim: simulator renderings (default); synthetic: the tracker's synthetic scenes\n"
+    "  --source S     sim: simulator renderings (default); synthetic: the tracker's synthetic scenes;\n"
+    "                 camera: camera-like images (held-out split, no noisy pass)\n"
     "  --config FILE  tracker parameters (default config/tracker.yaml)\n"
     "  --sim-config FILE  simulator parameters for --source sim (default config/sim.yaml)\n";
 
@@ -114,7 +118,9 @@ int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
     const cli::Args args(argc, argv, {"frames", "rounds", "seed", "noise", "config", "source", "sim-config"});
     const std::string source = args.str("source", "sim");
-    if (source != "sim" && source != "synthetic") throw cli::UsageError("--source takes sim or synthetic");
+    if (source != "sim" && source != "synthetic" && source != "camera") {
+      throw cli::UsageError("--source takes sim, synthetic or camera");
+    }
     struct {
       long long frames, rounds;
       uint64_t seed;
@@ -141,7 +147,7 @@ int main(int argc, char** argv) {
       for (long long i = 0; i < opt.frames; ++i) {
         scenarios.push_back(i % 2 == 0 ? gen.next() : gen.nextAtDistance(distance(rng), 0.5));
       }
-    } else {
+    } else if (source == "synthetic") {
       for (long long i = 0; i < opt.frames; ++i) scenes.push_back(randomSyntheticScene(rng));
     }
 
@@ -149,7 +155,7 @@ int main(int argc, char** argv) {
     const std::pair<int, int> sizes[] = {{160, 120}, {320, 240}, {640, 480}};
     for (int pass = 0; pass < 2; ++pass) {
       const double noise = pass == 0 ? 0.0 : opt.noise;
-      if (pass == 1 && noise <= 0) break;
+      if (pass == 1 && (noise <= 0 || source == "camera")) break;
       for (const auto& [w, h] : sizes) {
         std::mt19937_64 noise_rng(opt.seed + 1);
         std::vector<cv::Mat> frames(opt.frames);
@@ -162,6 +168,9 @@ int main(int argc, char** argv) {
           for (size_t i = 0; i < frames.size(); ++i) {
             camera.render(scenarios[i], scenarios[i].robot, frames[i], noise > 0 ? &noise_rng : nullptr);
           }
+        } else if (source == "camera") {
+          const CameraLikeScenes camera(CameraSplit::HeldOut, opt.seed, w, h);
+          for (size_t i = 0; i < frames.size(); ++i) frames[i] = camera.frame(i).image;
         } else {
           for (size_t i = 0; i < frames.size(); ++i) {
             SyntheticScene s = scenes[i];
@@ -178,7 +187,7 @@ int main(int argc, char** argv) {
         else result["noisy"][key] = j;
       }
     }
-    if (opt.noise > 0) result["noisy"]["noise_stddev"] = opt.noise;
+    if (opt.noise > 0 && source != "camera") result["noisy"]["noise_stddev"] = opt.noise;
     result["threads"] = 1;
     result["seed"] = opt.seed;
     result["source"] = source;
