@@ -4,13 +4,18 @@
 //
 //   yamabico bench camera [--split held-out|tuning] [--frames N] [--seed S] [--width W --height H]
 //                         [--config TRACKER_YAML] [--paint B,G,R] [--show K] [--images DIR]
+//                         [--calibrate K]
 //
 // A frame is right when the pipeline says whether the target is in view as the truth does and, when it
 // is, its centre (cx_norm) lies within --tolerance-x of the true one (a fraction of the image width)
 // and its size measure within --tolerance-size (a fraction of the height). The vision state then
 // equals the true state, or differs only where the truth lies within that tolerance of a threshold;
 // the strict state agreement is reported beside it. Report on the held-out split; the tuning split is
-// for developing the tracker. Progress on stderr; the last line of stdout is the JSON.
+// for developing the tracker. --calibrate K first runs the colour calibration (vision/
+// colour_calibration.h) on K tuning-split frames with the target well in view, each with the middle
+// half of the target's box as the ROI a user would draw, and measures with the calibrated bounds (with
+// --paint: a target in a colour the shipped box misses). Progress on stderr; the last line of stdout
+// is the JSON.
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -28,6 +33,7 @@
 #include "yamabico_rl/common/atomic_file.h"
 #include "yamabico_rl/vision/blob_tracker.h"
 #include "yamabico_rl/vision/camera_like_scene.h"
+#include "yamabico_rl/vision/colour_calibration.h"
 #include "yamabico_rl/vision/debug_draw.h"
 #include "yamabico_rl/vision/vision_state.h"
 
@@ -49,7 +55,8 @@ static const char* kUsage =
     "  --show K        list at most K frames the tracker gets wrong (default 10)\n"
     "  --images DIR    also write each frame as DIR/frame_NNNNN.png, its truth in DIR/truth.jsonl\n"
     "  --tolerance-x X     [-] centre tolerance, fraction of the width (default 0.02)\n"
-    "  --tolerance-size S  [-] size tolerance, fraction of the height (default 0.03)\n";
+    "  --tolerance-size S  [-] size tolerance, fraction of the height (default 0.03)\n"
+    "  --calibrate K   calibrate the colour bounds on K tuning frames first (ROI: the target's middle)\n";
 
 namespace {
 
@@ -107,7 +114,7 @@ int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
     const cli::Args args(argc, argv,
                          {"split", "frames", "seed", "width", "height", "config", "paint", "show", "images",
-                          "tolerance-x", "tolerance-size"});
+                          "tolerance-x", "tolerance-size", "calibrate"});
     if (!args.positional().empty()) throw cli::UsageError("unexpected argument '" + args.positional()[0] + "'");
     CameraSplit split;
     try {
@@ -127,6 +134,33 @@ int main(int argc, char** argv) {
     config.check();
     CameraLikeScenes scenes(split, seed, w, h);
     if (args.has("paint")) scenes.setPaint(parsePaint(args.str("paint")));
+    json calibration;
+    if (args.has("calibrate")) {
+      const long long k = args.integer("calibrate", 0);
+      if (k < 1) throw cli::UsageError("--calibrate expects a number of frames >= 1");
+      CameraLikeScenes tuning(CameraSplit::Tuning, 1, w, h);
+      if (args.has("paint")) tuning.setPaint(parsePaint(args.str("paint")));
+      std::vector<CalibrationImage> images;
+      json used = json::array();
+      const double min_area = 0.025 * w * h;  // the target well in view: a user's calibration shots
+      for (uint64_t i = 0; static_cast<long long>(images.size()) < k; ++i) {
+        const CameraLikeFrame f = tuning.frame(i);
+        if (!f.truth.visible || f.truth.area < min_area) continue;
+        const cv::Rect& b = f.truth.bbox;
+        images.push_back({"tuning frame " + std::to_string(i), f.image,
+                          cv::Rect(b.x + b.width / 4, b.y + b.height / 4, std::max(1, b.width / 2),
+                                   std::max(1, b.height / 2))});
+        used.push_back(i);
+      }
+      const CalibrationResult r = calibrateColour(images);
+      config = withCalibration(config, r);
+      calibration = {{"tuning_frames", used},
+                     {"hue_min", r.hue_min}, {"hue_max", r.hue_max}, {"sat_min", r.sat_min},
+                     {"val_min", r.val_min}, {"coverage", r.coverage}, {"outside", r.outside},
+                     {"warnings", r.warnings}};
+      std::cerr << "bench camera: calibrated on " << k << " tuning frames: hue " << r.hue_min << ".." << r.hue_max
+                << ", saturation >= " << r.sat_min << ", value >= " << r.val_min << "\n";
+    }
     const std::string images = args.str("images");
     if (!images.empty()) makeDirectories(images);
     cv::setNumThreads(1);
@@ -224,6 +258,7 @@ int main(int argc, char** argv) {
                                  {"plain_hsv_right", tally[1].per_condition[c]}};
     }
     j["conditions"] = conds;
+    if (!calibration.is_null()) j["calibration"] = calibration;
     j["listed"] = listed;
     std::cerr << "bench camera (" << splitName(split) << ", " << j["resolution"].get<std::string>() << "): tracker "
               << tally[0].right << " / " << n << " right (" << 100.0 * tally[0].right / n << " %), plain HSV "
