@@ -7,7 +7,7 @@ target_link_libraries(yamabico_vision PUBLIC ${OpenCV_LIBS})
 
 # ROS wrapper (also the target_tracker nodelet's library) and the node.
 add_library(yamabico_tracker_ros src/ros/tracker_ros.cpp)
-target_link_libraries(yamabico_tracker_ros yamabico_vision ${catkin_LIBRARIES})
+target_link_libraries(yamabico_tracker_ros yamabico_vision yamabico_common ${catkin_LIBRARIES})
 add_dependencies(yamabico_tracker_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 add_executable(target_tracker src/nodes/target_tracker_node.cpp)
@@ -61,6 +61,6 @@ endforeach()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_tracker_node test/ros/tracker.test test/ros/test_tracker_node.cpp)
-  target_link_libraries(test_tracker_node yamabico_vision ${catkin_LIBRARIES})
+  target_link_libraries(test_tracker_node yamabico_vision yamabico_common ${catkin_LIBRARIES})
   add_dependencies(test_tracker_node ${${PROJECT_NAME}_EXPORTED_TARGETS} target_tracker)
 endif()

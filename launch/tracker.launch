@@ -10,11 +10,13 @@
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="respawn" default="false" doc="restart the node when it dies"/>
   <arg name="required" default="false" doc="end the whole launch when the node dies (not with respawn)"/>
+  <arg name="save_config_to" default="$(optenv HOME /tmp)/.ros/tracker_tuned.yaml" doc="where ~save_config writes the parameters in effect (a colour box tuned with rqt_reconfigure)"/>
 
   <node unless="$(eval nodelet_manager != '')" pkg="yamabico_rl" type="target_tracker" name="target_tracker"
         output="$(arg output)" respawn="$(arg respawn)"
         required="$(eval arg('required') and not arg('respawn'))">
     <rosparam command="load" file="$(arg config)"/>
+    <param name="save_config_to" value="$(arg save_config_to)"/>
     <remap from="camera/image_raw" to="$(arg image)"/>
   </node>
 
@@ -22,6 +24,7 @@
         args="load yamabico_rl/TargetTrackerNodelet $(arg nodelet_manager)" output="$(arg output)" respawn="$(arg respawn)"
         required="$(eval arg('required') and not arg('respawn'))">
     <rosparam command="load" file="$(arg config)"/>
+    <param name="save_config_to" value="$(arg save_config_to)"/>
     <remap from="camera/image_raw" to="$(arg image)"/>
   </node>
 </launch>

@@ -9,7 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "yamabico_rl/common/atomic_file.h"
 #include "yamabico_rl/common/params.h"
+#include "yamabico_rl/common/yaml_params.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
@@ -130,7 +132,7 @@ yamabico_rl::TrackerConfig toReconfigure(const vision::TrackerConfig& c) {
 namespace {
 vision::TrackerConfig loadConfig(ros::NodeHandle& nh_priv) {
   vision::TrackerConfig c;
-  ros_params::load(nh_priv, c, {"queue_size", "min_rate", "max_rate", "image_transport"});
+  ros_params::load(nh_priv, c, {"queue_size", "min_rate", "max_rate", "image_transport", "save_config_to"});
   c.check();  // the relations between fields (min <= max, left < right, side names)
   return c;
 }
@@ -163,6 +165,8 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   debug_pub_ = it_.advertise(names::kTargetDebugImage, 1);
   episode_sub_ = nh_.subscribe(names::kEpisode, 10, &TrackerRos::episodeCallback, this);
   reset_srv_ = nh_priv_.advertiseService("reset_memory", &TrackerRos::resetMemory, this);
+  nh_priv_.param("save_config_to", save_config_to_, save_config_to_);
+  save_srv_ = nh_priv_.advertiseService("save_config", &TrackerRos::saveConfig, this);
 
   updater_.setHardwareID("camera");
   rate_status_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
@@ -217,6 +221,56 @@ void TrackerRos::episodeCallback(const EpisodeEventConstPtr&) {
 bool TrackerRos::resetMemory(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
   std::lock_guard<std::mutex> lock(mutex_);
   state_.reset();
+  return true;
+}
+
+namespace {
+/** Visitor: "key: value  # doc" lines, the layout of config/tracker.yaml (loadable by the same readers). */
+struct YamlLines {
+  std::ostringstream out;
+  template <class T>
+  void operator()(const std::string& name, const T& v, double, double, const char* doc) {
+    out << name << ": " << v << "  # " << doc << "\n";
+  }
+  void operator()(const std::string& name, const double& v, double, double, const char* doc) {
+    out << name << ": " << std::setprecision(17) << v << "  # " << doc << "\n";
+  }
+  void operator()(const std::string& name, const std::string& v, double, double, const char* doc) {
+    out << name << ": " << v << "  # " << doc << "\n";
+  }
+};
+}  // namespace
+
+bool TrackerRos::saveConfig(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  vision::TrackerConfig c;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    c = config_;
+  }
+  nh_priv_.param("save_config_to", save_config_to_, save_config_to_);  // read at each call: it may be set later
+  if (save_config_to_.empty()) {
+    res.success = false;
+    res.message = "no file to save to: set " + nh_priv_.resolveName("save_config_to");
+    return true;
+  }
+  YamlLines lines;
+  lines.out << "# target_tracker parameters as they were in effect (dynamic_reconfigure included), saved by\n"
+            << "# " << nh_priv_.resolveName("save_config") << "; load with tracker.launch config:=<this file> or\n"
+            << "# ./yamabico track --config <this file>. Meanings: config/tracker.yaml.\n";
+  c.visit(lines);
+  try {
+    writeFileAtomically(save_config_to_, lines.out.str());
+    vision::TrackerConfig check;  // what was written reads back as what is in effect
+    loadYamlParams(save_config_to_, check);
+    check.check();
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string("could not save: ") + e.what();
+    return true;
+  }
+  res.success = true;
+  res.message = "saved to " + save_config_to_;
+  ROS_INFO("%s: %s", nh_priv_.getNamespace().c_str(), res.message.c_str());
   return true;
 }
 

@@ -5,8 +5,10 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <std_srvs/Empty.h>
+#include <std_srvs/Trigger.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -14,7 +16,9 @@
 #include "test_common.h"
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/TargetObservation.h"
+#include "yamabico_rl/common/yaml_params.h"
 #include "yamabico_rl/vision/synthetic_scene.h"
+#include "yamabico_rl/vision/tracker_config.h"
 
 #include <opencv2/core.hpp>
 #include "yamabico_rl/vision/vision_state.h"
@@ -263,6 +267,35 @@ TEST_F(TrackerNode, ReconfigureChangesTheColourBoxAndRefusesBadValues) {
   EXPECT_EQ(now["hue_max"], 90);
   ASSERT_TRUE(setParams({{"hue_min", 20}, {"hue_max", 35}}));
   EXPECT_TRUE(observe(target(0.5, 0.5)).visible);
+}
+
+TEST_F(TrackerNode, SaveConfigWritesTheValuesInEffect) {
+  // A colour box tuned at run time (dynamic_reconfigure), then kept: ~save_config writes a file that
+  // loads as a tracker config with those values.
+  ASSERT_TRUE(ros::service::waitForService("target_tracker/save_config", 10000));
+  char tmpl[] = "/tmp/yamabico_tracker_save_XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string file = std::string(tmpl) + "/tuned.yaml";
+  ros::param::set("target_tracker/save_config_to", file);
+  ASSERT_TRUE(setParams({{"hue_min", 22}, {"sat_min", 110}}));
+  std_srvs::Trigger t;
+  ASSERT_TRUE(ros::service::call("target_tracker/save_config", t));
+  EXPECT_TRUE(t.response.success) << t.response.message;
+  yamabico_rl::vision::TrackerConfig c;
+  yamabico_rl::loadYamlParams(file, c);  // every key known, nothing else
+  c.check();
+  EXPECT_EQ(c.hue_min, 22);
+  EXPECT_EQ(c.sat_min, 110);
+  EXPECT_EQ(c.hue_max, 35);
+  EXPECT_DOUBLE_EQ(c.merge_gap, yamabico_rl::vision::TrackerConfig().merge_gap);
+  EXPECT_DOUBLE_EQ(c.state.position_left_max, 1.0 / 3.0);
+  ASSERT_TRUE(setParams({{"hue_min", 20}, {"sat_min", 100}}));
+  // Nowhere to write: refused, saying so.
+  ros::param::set("target_tracker/save_config_to", std::string());
+  ASSERT_TRUE(ros::service::call("target_tracker/save_config", t));
+  EXPECT_FALSE(t.response.success);
+  EXPECT_NE(t.response.message.find("save_config_to"), std::string::npos) << t.response.message;
+  std::system(("rm -rf " + std::string(tmpl)).c_str());
 }
 
 TEST_F(TrackerNode, DiagnosticsReportRateTimeAndFramesWithoutTarget) {

@@ -18,8 +18,11 @@
  *    camera stops)
  * Private parameters: every key of config/tracker.yaml (also dynamic_reconfigure), plus
  * `queue_size` (image queue, default 5), `min_rate` / `max_rate` [Hz] (expected input rate for the
- * diagnostics, default 1 and 100), `image_transport` (transport hint, default raw).
- * Service: `~reset_memory` (std_srvs/Empty) forgets where the target was last seen.
+ * diagnostics, default 1 and 100), `image_transport` (transport hint, default raw), `save_config_to`
+ * (file ~save_config writes, default empty: the service refuses).
+ * Services: `~reset_memory` (std_srvs/Empty) forgets where the target was last seen;
+ * `~save_config` (std_srvs/Trigger) writes the parameters in effect (after dynamic_reconfigure, e.g.
+ * a colour box tuned in rqt_reconfigure) to `~save_config_to` in config/tracker.yaml's layout.
  */
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
@@ -29,6 +32,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <std_srvs/Empty.h>
+#include <std_srvs/Trigger.h>
 
 #include <memory>
 #include <mutex>
@@ -68,6 +72,7 @@ class TrackerRos {
   void imageCallback(const sensor_msgs::ImageConstPtr& msg);
   void episodeCallback(const EpisodeEventConstPtr& msg);
   bool resetMemory(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  bool saveConfig(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   void reconfigure(yamabico_rl::TrackerConfig& dr, uint32_t level);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
@@ -82,7 +87,8 @@ class TrackerRos {
   image_transport::Publisher debug_pub_;
   ros::Publisher observation_pub_;
   ros::Subscriber episode_sub_;
-  ros::ServiceServer reset_srv_;
+  ros::ServiceServer reset_srv_, save_srv_;
+  std::string save_config_to_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<ReconfigureServer> reconfigure_server_;
 
