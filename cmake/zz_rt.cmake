@@ -9,8 +9,6 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_rt_faults ${${PROJECT_NAME}_EXPORTED_TARGETS} q_policy target_tracker sonar_quantizer)
 endif()
 
-# PolicyAgent's real-time pairing and clock-jump restart (no master).
-yamabico_add_gtest(test_rt_agent test/ros/test_rt_agent.cpp yamabico_policy_ros)
 
 # The four nodelets of launch/sim_nodelets.launch in one manager run the loop.
 if(CATKIN_ENABLE_TESTING)

@@ -46,5 +46,18 @@ TrainSetup trainSetupFromYaml(const std::string& text, const std::string& source
   return s;
 }
 
+PolicyWithSetup loadPolicyWithSetup(const std::string& dir, const std::string& config_dir,
+                                    const PolicyExpectation& expect) {
+  PolicyWithSetup p;
+  p.loaded = loadPolicy(dir, expect);
+  if (!p.loaded.config_yaml.empty()) {
+    p.setup = trainSetupFromYaml(p.loaded.config_yaml, dir + "/" + kConfigFile);
+    p.recorded = true;
+  } else if (!config_dir.empty()) {
+    p.setup = loadTrainSetup(config_dir, config_dir + "/train.yaml");
+  }
+  return p;
+}
+
 }  // namespace learning
 }  // namespace yamabico_rl

@@ -5,12 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <deque>
 #include <iomanip>
 #include <future>
 #include <memory>
 #include <sstream>
 
+#include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/sim/explorer.h"
 #include "yamabico_rl/sonar/exploration_data.h"
 #include "yamabico_rl/sonar/som_training.h"
@@ -42,19 +42,15 @@ class Curriculum {
   sim::Scenario scenario(sim::ScenarioGenerator& gen) const {
     return full() ? gen.next() : gen.nextAtDistance(distance(), headingSpread(), betweenShare());
   }
-  /** Records an easy-mission outcome; moves to the next level when the window is good enough. */
-  void record(bool success) {
+  /** Records an easy-mission outcome; moves to the next level when the level's window is good enough. */
+  void record(sim::Outcome outcome) {
     if (full()) return;
-    window_.push_back(success);
-    successes_ += success;
-    if (static_cast<int>(window_.size()) > t_.lem_window) {
-      successes_ -= window_.front();
-      window_.pop_front();
-    }
-    if (static_cast<int>(window_.size()) == t_.lem_window && successes_ > t_.lem_advance_rate * t_.lem_window) {
+    CurvePoint p;
+    p.outcome = static_cast<int>(outcome);
+    window_.add(p, true);
+    if (window_.reached()) {
       ++level_;
-      window_.clear();
-      successes_ = 0;
+      window_ = EpisodeLog(t_.lem_window, t_.lem_advance_rate);
     }
   }
 
@@ -62,8 +58,7 @@ class Curriculum {
   const TrainConfig& t_;
   const sim::SimConfig& s_;
   int level_ = 0;
-  std::deque<bool> window_;
-  int successes_ = 0;
+  EpisodeLog window_{t_.lem_window, t_.lem_advance_rate};  //!< the current level's episodes
 };
 
 /** A thread's own simulator and perception (the table is shared, read-only while a batch runs). */
@@ -106,16 +101,12 @@ sonar::SampleMatrix exploreFarZone(const sim::SimConfig& sim_config, const sonar
   return far.normalised;
 }
 
-void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std::vector<CurvePoint>& curve,
+void learn(const TrainSetup& setup, const Perception& prototype, Policy& policy, EpisodeLog& log,
            TrainSummary& summary, const std::function<void(const std::string&)>& progress, const volatile bool* stop) {
   const TrainConfig& t = setup.train;
   t.learn.check();
-  const sonar::SonarQuantizer quantizer(map, setup.quantizer);
-  const Perception prototype(setup.tracker, quantizer);
-  if (q.states() != prototype.space().size() || q.actions() != kNumActions) {
-    throw std::invalid_argument("the Q table does not fit the state space (" + std::to_string(prototype.space().size()) + " x 9)");
-  }
-  q.setAllowed(t.learn.actionMask());
+  policy.configure(t.learn);
+  policy.checkFits(prototype.space());
   const int batch = t.batchSize();
   const int threads = std::min(t.workers, batch);
   std::vector<std::unique_ptr<Worker>> workers;
@@ -123,30 +114,30 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
   std::vector<EpisodeSlot> slots(static_cast<size_t>(batch));
 
   Curriculum curriculum(t, setup.sim);
-  std::deque<bool> window;
-  int window_successes = 0;
   const auto t0 = Clock::now();
   auto last_progress = t0;
   long long episode = 0;
   long long steps = 0;
   double last_temperature = 0.0;
-  // The table's updates and the counts the schedules read (frozen during a batch of more than one episode).
-  QLearner learner(q, t.learn);
-  auto runOne = [&](Worker& w, EpisodeSlot& slot, long long ep, const sim::Scenario& sc, double temperature, bool online) {
+  // A batch acts on a frozen policy (its table, its counts and one episode index for its schedules).
+  auto runOne = [&](Worker& w, EpisodeSlot& slot, long long ep, long long batch_start, const sim::Scenario& sc,
+                    bool online) {
     std::mt19937_64 rng(streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), kStreamActions));
-    QController controller(q, t.learn.boltzmann, temperature);
-    controller.setVisits(&learner.visits());
+    ActingMode mode;
+    mode.explore = true;
+    mode.episode = batch_start;
+    const std::unique_ptr<Controller> controller = policy.controller(mode);
     slot.transitions.clear();
     slot.temperature_sum = 0.0;
     // In a batch any thread may run any episode: its sensor noise must come from the episode, not from
     // what the thread's world ran before. (A batch of 1 keeps one world's stream, as the sim node does.)
     if (!online) w.world.seedNoise(streamSeed(static_cast<uint64_t>(t.seed), static_cast<uint64_t>(ep), kStreamBatchNoise));
-    slot.result = runEpisode(w.world, w.perception, sc, controller, rng, t.learn, [&](const Transition& tr) {
-      slot.temperature_sum += controller.stateTemperature(tr.state);
-      if (online) learner.update(tr);
+    slot.result = runEpisode(w.world, w.perception, sc, *controller, rng, t.learn, [&](const Transition& tr) {
+      slot.temperature_sum += controller->exploration();
+      if (online) policy.learn(tr);
       slot.transitions.push_back(tr);
     });
-    if (online) learner.endEpisode(slot.transitions);
+    if (online) policy.endEpisode(slot.transitions);
   };
 
   bool done = false;
@@ -154,7 +145,6 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
     // The last batch is cut short so that exactly max_episodes run.
     const int n = static_cast<int>(std::min<long long>(batch, std::max(1LL, t.max_episodes - episode)));
     const bool full = curriculum.full();
-    const double temperature = scheduledTemperature(t.learn.boltzmann, episode);
     std::vector<sim::Scenario> scenarios;
     std::vector<double> distances;
     for (int i = 0; i < n; ++i) {
@@ -164,38 +154,27 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       distances.push_back(std::hypot(s.target_x - s.robot.x, s.target_y - s.robot.y));
     }
     if (batch == 1) {
-      runOne(*workers[0], slots[0], episode, scenarios[0], temperature, true);
+      runOne(*workers[0], slots[0], episode, episode, scenarios[0], true);
     } else {
       // The batch's episodes go to whichever thread is free (a shared counter), so a long episode does
-      // not hold the others up; each one's outcome depends only on the frozen table and its own seed.
+      // not hold the others up; each one's outcome depends only on the frozen policy and its own seed.
       std::atomic<int> next{0};
       auto drain = [&](Worker& w) {
-        for (int i = next++; i < n; i = next++) runOne(w, slots[i], episode + i, scenarios[i], temperature, false);
+        for (int i = next++; i < n; i = next++) runOne(w, slots[i], episode + i, episode, scenarios[i], false);
       };
       std::vector<std::future<void>> jobs;
       for (size_t k = 1; k < workers.size(); ++k) jobs.push_back(std::async(std::launch::async, [&, k] { drain(*workers[k]); }));
       drain(*workers[0]);
       for (auto& j : jobs) j.get();
       for (int i = 0; i < n; ++i) {
-        for (const Transition& tr : slots[i].transitions) learner.update(tr);
-        learner.endEpisode(slots[i].transitions);
+        for (const Transition& tr : slots[i].transitions) policy.learn(tr);
+        policy.endEpisode(slots[i].transitions);
       }
     }
     for (int i = 0; i < n; ++i) {
       const EpisodeResult& r = slots[i].result;
-      const bool success = r.outcome == sim::Outcome::Success;
       steps += r.steps;
-      if (full) {
-        ++summary.full_task_episodes;
-        window.push_back(success);
-        window_successes += success;
-        if (static_cast<int>(window.size()) > t.window) {
-          window_successes -= window.front();
-          window.pop_front();
-        }
-      } else {
-        curriculum.record(success);
-      }
+      if (!full) curriculum.record(r.outcome);
       CurvePoint p;
       p.episode = episode;
       p.full_task = full;
@@ -203,21 +182,12 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       p.outcome = static_cast<int>(r.outcome);
       p.steps = r.steps;
       p.decisions = r.decisions;
-      p.temperature = t.learn.boltzmann.perState() ? slots[i].temperature_sum / std::max(1, r.decisions) : temperature;
+      p.temperature = slots[i].temperature_sum / std::max(1, r.decisions);
       last_temperature = p.temperature;
-      p.window_success = window.empty() ? 0.0 : double(window_successes) / double(window.size());
       p.wall_s = since(t0);
-      if (full && static_cast<int>(window.size()) == t.window && p.window_success > summary.best_success_rate) {
-        summary.best_success_rate = p.window_success;
-        summary.best_episode = episode;
-        summary.best_wall_s = p.wall_s;
-      }
-      curve.push_back(p);
+      log.add(p, full);
       ++episode;
-      if (static_cast<int>(window.size()) == t.window && double(window_successes) / t.window > t.target_success) {
-        summary.reached = true;
-        done = true;
-      }
+      if (log.reached()) done = true;
     }
     const double elapsed = since(t0);
     if (episode >= t.max_episodes || elapsed >= t.max_seconds || (stop && *stop)) done = true;
@@ -229,19 +199,41 @@ void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std
       os << "train: episode " << episode << "  ";
       if (curriculum.full()) os << "full task";
       else os << "easy missions level " << curriculum.level() << " (start " << curriculum.distance() << " m)";
-      os << "  success " << 100.0 * (window.empty() ? 0.0 : double(window_successes) / window.size()) << " % of last "
-         << window.size() << " full-task trials  " << std::lround(steps / std::max(elapsed, 1e-9)) << " steps/s  T ";
+      os << "  success " << 100.0 * log.windowSuccess() << " % of last " << log.windowSize()
+         << " full-task trials  " << std::lround(steps / std::max(elapsed, 1e-9)) << " steps/s  T ";
       os.precision(4);
-      os << last_temperature << (t.learn.boltzmann.perState() ? " (mean over the last episode's states)" : "") << "  "
-         << std::setprecision(1) << elapsed << " s";
+      os << last_temperature << " (mean over the last episode's decisions)  " << std::setprecision(1) << elapsed << " s";
+      const double rate = episode / std::max(elapsed, 1e-9);
+      if (!done && rate > 0) {
+        const double left = std::min(t.max_seconds - elapsed, (t.max_episodes - episode) / rate);
+        os << "  (at most " << std::setprecision(0) << std::max(0.0, left) << " s left)";
+      }
       progress(os.str());
     }
   }
   summary.episodes += episode;
+  summary.full_task_episodes += log.counted();
   summary.steps += steps;
-  summary.success_rate = window.empty() ? 0.0 : double(window_successes) / double(window.size());
+  summary.success_rate = log.windowSuccess();
+  summary.best_success_rate = log.bestSuccess();
+  summary.best_episode = log.bestEpisode();
+  summary.best_wall_s = log.bestWall();
+  summary.reached = log.reached();
   summary.learning_s = since(t0);
   summary.steps_per_s = steps / std::max(summary.learning_s, 1e-9);
+}
+
+void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std::vector<CurvePoint>& curve,
+           TrainSummary& summary, const std::function<void(const std::string&)>& progress, const volatile bool* stop) {
+  const Perception prototype(setup.tracker, sonar::SonarQuantizer(map, setup.quantizer));
+  if (q.states() != prototype.space().size() || q.actions() != kNumActions) {
+    throw std::invalid_argument("the Q table does not fit the state space (" + std::to_string(prototype.space().size()) + " x 9)");
+  }
+  TablePolicy policy(std::move(q), map, setup.train.learn);
+  EpisodeLog log(setup.train.window, setup.train.target_success);
+  learn(setup, prototype, policy, log, summary, progress, stop);
+  q = policy.table();
+  curve.insert(curve.end(), log.curve().begin(), log.curve().end());
 }
 
 TrainResult train(const TrainSetup& setup_in, const std::function<void(const std::string&)>& progress,
@@ -270,9 +262,11 @@ TrainResult train(const TrainSetup& setup_in, const std::function<void(const std
   summary.som_quantization_error = som.quantization_error;
   summary.som_topographic_error = som.topographic_error;
 
-  const sonar::SonarQuantizer quantizer(map, setup.quantizer);
-  TrainResult result{map, QTable(vision::kNumVisionStates * quantizer.stateCount(), kNumActions, setup.train.learn.initial_q), {}, summary};
-  learn(setup, map, result.q, result.curve, result.summary, progress, stop);
+  const Perception prototype(setup.tracker, sonar::SonarQuantizer(map, setup.quantizer));
+  TrainResult result{map, nullptr, EpisodeLog(setup.train.window, setup.train.target_success), summary};
+  result.policy = std::make_unique<TablePolicy>(
+      QTable(prototype.space().size(), kNumActions, setup.train.learn.initial_q), map, setup.train.learn);
+  learn(setup, prototype, *result.policy, result.log, result.summary, progress, stop);
   result.summary.wall_s = since(t0);
   return result;
 }

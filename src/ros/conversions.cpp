@@ -1,5 +1,7 @@
 #include "yamabico_rl/ros/conversions.h"
 
+#include <cmath>
+
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/sim/scenario.h"
 
@@ -138,6 +140,34 @@ visualization_msgs::MarkerArray worldMarkers(const sim::SimConfig& c, const sim:
   }
   arr.markers.push_back(m);
   return arr;
+}
+
+learning::VisionInput toVisionInput(const TargetObservation& m) {
+  learning::VisionInput v;
+  v.stamp = toStamp(m.header.stamp);
+  v.visible = m.visible;
+  v.cx_norm = m.cx_norm;
+  v.size_measure = m.size_measure;
+  v.state = m.state;
+  return v;
+}
+
+learning::SonarInput toSonarInput(const SonarState& m) {
+  learning::SonarInput s;
+  s.stamp = toStamp(m.header.stamp);
+  s.state = m.state;
+  s.zone = m.zone;
+  return s;
+}
+
+learning::EpisodeInput toEpisodeInput(const EpisodeEvent& m) {
+  learning::EpisodeInput e;
+  e.stamp = toStamp(m.header.stamp);
+  e.episode = m.episode;
+  e.outcome = static_cast<sim::Outcome>(m.outcome);
+  e.steps = static_cast<int>(m.steps);
+  e.start_distance = std::hypot(m.scenario.target_x - m.scenario.robot.x, m.scenario.target_y - m.scenario.robot.y);
+  return e;
 }
 
 }  // namespace yamabico_rl

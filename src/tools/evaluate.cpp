@@ -6,7 +6,6 @@
 #include <string>
 
 #include "yamabico_rl/learning/baseline.h"
-#include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/train_setup.h"
 #include "yamabico_rl/sim/scenario.h"
 
@@ -73,15 +72,17 @@ int main(int argc, char** argv) {
     const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
     const std::string policy_dir = args.str("policy", kind == "learned" ? cli::shareDir() + "/config/policies/default" : "");
 
-    learning::TrainSetup setup = learning::loadTrainSetup(config_dir, config_dir + "/train.yaml");
-    learning::Policy policy;
-    bool have_policy = false;
+    // The policy with the configuration it was trained under (the simulator and perception it expects).
+    learning::TrainSetup setup;
+    std::unique_ptr<learning::Policy> policy;
     if (!policy_dir.empty()) {
-      policy = learning::loadPolicy(policy_dir, {vision::kNumVisionStates, 0});
-      if (!policy.config_yaml.empty()) setup = learning::trainSetupFromYaml(policy.config_yaml, policy_dir + "/config.yaml");
-      have_policy = true;
+      learning::PolicyWithSetup p = learning::loadPolicyWithSetup(policy_dir, config_dir, {vision::kNumVisionStates, 0});
+      setup = p.setup;
+      policy = std::move(p.loaded.policy);
+    } else {
+      setup = learning::loadTrainSetup(config_dir, config_dir + "/train.yaml");
     }
-    const sonar::KohonenMap map = have_policy ? policy.map : sonar::KohonenMap(setup.som.grid);
+    const sonar::KohonenMap map = policy ? policy->map() : sonar::KohonenMap(setup.som.grid);
     learning::Perception perception(setup.tracker, sonar::SonarQuantizer(map, setup.quantizer));
     const auto scenarios = sim::loadScenarios(args.str("scenarios"), setup.sim);
     sim::World world(setup.sim);
@@ -89,8 +90,11 @@ int main(int argc, char** argv) {
     learning::LearnConfig decision = setup.train.learn;  // the decision structure the policy was trained with
     std::unique_ptr<learning::Controller> controller;
     if (kind == "learned") {
-      policy.q.setAllowed(setup.train.learn.actionMask());
-      controller = std::make_unique<learning::QController>(policy.q, setup.train.learn.boltzmann, temperature);
+      policy->configure(setup.train.learn);
+      policy->checkFits(perception.space());
+      learning::ActingMode mode;
+      mode.temperature = temperature;
+      controller = policy->controller(mode);
     } else {
       controller = std::make_unique<learning::BaselineController>(learning::BaselineConfig(), setup.quantizer.first_sonar);
       decision.repeat_until_change = false;
@@ -131,7 +135,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < sim::kNumScenarioKinds; ++k) j["by_kind"][sim::scenarioKindName(static_cast<sim::ScenarioKind>(k))] = by_kind[k].json();
     j["between_by_shape"] = nlohmann::json::object();
     for (const auto& kv : between_by_shape) j["between_by_shape"][kv.first] = kv.second.json();
-    if (have_policy) j["policy"] = policy_dir;
+    if (policy) j["policy"] = policy_dir;
     std::cout << j.dump() << "\n";
     return 0;
   });

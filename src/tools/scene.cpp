@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     } else {
       try {  // the shipped policy's map, else the shipped exploration map
         quantizer = std::make_unique<sonar::SonarQuantizer>(
-            learning::loadPolicy(cli::configPath("policies/default")).map, quantizer_config);
+            learning::loadPolicy(cli::configPath("policies/default")).policy->map(), quantizer_config);
       } catch (const std::exception&) {
         quantizer = std::make_unique<sonar::SonarQuantizer>(sonar::loadSomMap(cli::configPath("maps/default_12x8.map")),
                                                             quantizer_config);

@@ -3,8 +3,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
-#include <iomanip>
-#include <sstream>
 #include <sys/stat.h>
 
 #include "cli.h"
@@ -54,41 +52,29 @@ int main(int argc, char** argv) {
     const learning::TrainResult r =
         learning::train(setup, [](const std::string& line) { std::cerr << line << std::endl; }, &g_stop);
     const learning::TrainSummary& s = r.summary;
-    nlohmann::json summary{{"episodes", s.episodes},
-                           {"full_task_episodes", s.full_task_episodes},
-                           {"steps", s.steps},
-                           {"exploration_steps", s.exploration_steps},
-                           {"wall_s", s.wall_s},
-                           {"exploration_s", s.exploration_s},
-                           {"som_s", s.som_s},
-                           {"learning_s", s.learning_s},
-                           {"steps_per_s", s.steps_per_s},
-                           {"success_rate", s.success_rate},
-                           {"best_success_rate", s.best_success_rate},
-                           {"best_episode", s.best_episode},
-                           {"best_wall_s", s.best_wall_s},
-                           {"reached_target", s.reached},
-                           {"som_quantization_error", s.som_quantization_error},
-                           {"som_topographic_error", s.som_topographic_error},
-                           {"seed", setup.train.seed},
-                           {"workers", setup.train.workers},
-                           {"batch", setup.train.batchSize()}};
-    std::ostringstream csv;
-    csv << "episode,full_task,start_distance,outcome,steps,decisions,temperature,window_success,wall_s\n";
-    for (const auto& p : r.curve) {
-      csv << p.episode << "," << p.full_task << "," << std::setprecision(4) << p.start_distance << "," << p.outcome
-          << "," << p.steps << "," << p.decisions << "," << p.temperature << "," << p.window_success << ","
-          << std::setprecision(6) << p.wall_s << "\n";
-    }
-    writeFileAtomically(out + "/learning_curve.csv", csv.str());
+    nlohmann::json summary = r.log.summary();
+    summary.update({{"steps", s.steps},
+                    {"exploration_steps", s.exploration_steps},
+                    {"wall_s", s.wall_s},
+                    {"exploration_s", s.exploration_s},
+                    {"som_s", s.som_s},
+                    {"learning_s", s.learning_s},
+                    {"steps_per_s", s.steps_per_s},
+                    {"som_quantization_error", s.som_quantization_error},
+                    {"som_topographic_error", s.som_topographic_error},
+                    {"kind", r.policy->kind()},
+                    {"seed", setup.train.seed},
+                    {"workers", setup.train.workers},
+                    {"batch", setup.train.batchSize()}});
+    writeFileAtomically(out + "/learning_curve.csv", r.log.curveCsv());
     const std::string plot = cli::shareDir() + "/../../lib/yamabico_rl/yamabico_plot";
     struct stat st;
     if (stat(plot.c_str(), &st) == 0) {
       const std::string cmd = "'" + plot + "' '" + out + "/learning_curve.csv' --out '" + out + "/learning_curve.png' >/dev/null";
       if (std::system(cmd.c_str()) != 0) std::cerr << "train: could not draw learning_curve.png\n";
     }
-    // The table last: whoever waits for q_table.txt finds the whole directory.
-    learning::savePolicy(out, r.q, r.map, vision::kNumVisionStates, learning::trainSetupToYaml(setup), summary.dump(2) + "\n");
+    // The policy last: whoever waits for its commit file finds the whole directory.
+    r.policy->save(out, learning::trainSetupToYaml(setup), summary.dump(2) + "\n");
     nlohmann::json last{{"episodes", s.episodes}, {"steps", s.steps}, {"wall_s", s.wall_s},
                         {"success_rate", s.success_rate}, {"best_success_rate", s.best_success_rate},
                         {"steps_per_s", s.steps_per_s}, {"reached_target", s.reached}, {"policy", out}};

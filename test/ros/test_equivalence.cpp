@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "test_common.h"
-#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/learning/trainer.h"
 #include "yamabico_rl/ros/policy_ros.h"
 #include "yamabico_rl/ros/ros_params.h"
@@ -43,14 +43,13 @@ TEST(TrainEquivalence, LockstepGraphLearnsTheInProcessTable) {
   // The directory is written once, when the node is done (save_period 0).
   ASSERT_TRUE(waitFor([&] { return exists(save_dir + "/q_table.txt"); }, 200.0))
       << "q_policy wrote no table to " << save_dir;
-  const learning::Policy graph = learning::loadPolicy(save_dir);
+  const learning::TableFiles graph = learning::loadTable(save_dir);
 
   learning::TrainSetup setup;
   readFrom("/yamabico_sim", setup.sim);
   readFrom("/target_tracker", setup.tracker);
   readFrom("/sonar_quantizer", setup.quantizer);
-  TrainParams tp{setup.train};
-  readFrom("/q_policy", tp);
+  readFrom("/q_policy", setup.train);
   setup.train.lem = false;  // q_policy.launch sets it for learn mode
   std::string map_file;
   ASSERT_TRUE(ros::param::get("/sonar_quantizer/map_file", map_file));

@@ -23,7 +23,7 @@
 #include "yamabico_rl/SonarState.h"
 #include "yamabico_rl/TargetObservation.h"
 #include "yamabico_rl/WheelCommand.h"
-#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/learning/state_space.h"
 #include "yamabico_rl/learning/train_setup.h"
 #include "yamabico_rl/sonar/som_file.h"
@@ -64,7 +64,7 @@ struct HandMade {
 std::string writeHandMade(const std::string& name) {
   const std::string dir = tempDir(name);
   const HandMade h;
-  learning::savePolicy(dir, h.q, sonar::loadSomMap(mapFile()), 11, "", "");
+  learning::saveTable(dir, h.q, sonar::loadSomMap(mapFile()), 11, "", "");
   return dir;
 }
 
@@ -235,7 +235,7 @@ TEST(PolicyNode, APolicyWithoutReversingActionsNeverSendsOne) {
   learning::TrainSetup setup;
   setup.train.learn.reverse_actions = false;
   const HandMade h;
-  learning::savePolicy(dir, h.q, sonar::loadSomMap(mapFile()), 11, learning::trainSetupToYaml(setup), "");
+  learning::saveTable(dir, h.q, sonar::loadSomMap(mapFile()), 11, learning::trainSetupToYaml(setup), "");
   Spawned node({"rosrun", "yamabico_rl", "q_policy", "__name:=q_policy", "__ns:=masked", "_policy:=" + dir,
                 "_mode:=execute", "_seed:=1"});
   ros::NodeHandle nh("masked");
@@ -369,7 +369,7 @@ TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
     struct stat st;
     return stat((save_dir + "/q_table.txt").c_str(), &st) == 0;
   }, 10)) << "nothing saved to " << save_dir;
-  const learning::Policy p = learning::loadPolicy(save_dir);
+  const learning::TableFiles p = learning::loadTable(save_dir);
   EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a0), saved);
   if (a1 != a0) EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a1), alpha * (collision_reward + step_reward));
   EXPECT_FALSE(p.config_yaml.empty());

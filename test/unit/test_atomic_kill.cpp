@@ -1,5 +1,5 @@
 // kill -9 during a save (issue 7, faults): a child process saves a policy directory
-// (learning::savePolicy) and a Kohonen map file (sonar::saveSomMap) in a loop, alternating two
+// (learning::saveTable) and a Kohonen map file (sonar::saveSomMap) in a loop, alternating two
 // contents A and B; the parent SIGKILLs it at seeded random moments (after 0, 1 or 2 whole saves, a
 // seeded fraction of a save's duration into the next). After every kill both load, and each gives
 // exactly A or B (the table with its own map, never a mixture, never a corrupt file);
@@ -26,7 +26,7 @@
 #include <string>
 #include <thread>
 
-#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/learning/q_table.h"
 #include "yamabico_rl/sonar/som_file.h"
 
@@ -76,7 +76,7 @@ Content makeContent(unsigned seed) {
 }
 
 void saveBoth(const std::string& dir, const Content& c) {
-  learning::savePolicy(dir + "/policy", c.q, c.map, kVision, c.config, c.summary);
+  learning::saveTable(dir + "/policy", c.q, c.map, kVision, c.config, c.summary);
   sonar::saveSomMap(dir + "/map.som", c.map);
 }
 
@@ -173,9 +173,9 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
     close(fds[0]);
 
     // Both load, and each is exactly A or B, with its own map and its own config.
-    learning::Policy p;
+    learning::TableFiles p;
     try {
-      p = learning::loadPolicy(tmp.path + "/policy", {kVision, 96 + 128});
+      p = learning::loadTable(tmp.path + "/policy", {kVision, 96 + 128});
     } catch (const std::exception& e) {
       FAIL() << "kill " << k << ": the policy does not load: " << e.what();
     }
@@ -220,7 +220,7 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
 
   // The leftovers do not disturb a later save and load.
   saveBoth(tmp.path, b);
-  const learning::Policy p = learning::loadPolicy(tmp.path + "/policy", {kVision, 96 + 128});
+  const learning::TableFiles p = learning::loadTable(tmp.path + "/policy", {kVision, 96 + 128});
   EXPECT_TRUE(p.q == b.q);
   EXPECT_TRUE(p.map == b.map);
   EXPECT_TRUE(sonar::loadSomMap(tmp.path + "/map.som") == b.map);
@@ -242,12 +242,12 @@ TEST(AtomicKill, CorruptFilesAreRefusedNamingTheFile) {
   TempDir tmp;
   const Content a = makeContent(3);
   const std::string dir = tmp.path + "/policy";
-  learning::savePolicy(dir, a.q, a.map, kVision, a.config, "{}\n");
+  learning::saveTable(dir, a.q, a.map, kVision, a.config, "{}\n");
   const std::string table = dir + "/q_table.txt";
   const std::string good = readAll(table);
   auto policyError = [&]() -> std::string {
     try {
-      learning::loadPolicy(dir, {kVision, 96 + 128});
+      learning::loadTable(dir, {kVision, 96 + 128});
     } catch (const learning::PolicyError& e) {
       return e.what();
     }

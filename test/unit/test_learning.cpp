@@ -7,7 +7,7 @@
 #include <sys/stat.h>
 
 #include "yamabico_rl/learning/boltzmann.h"
-#include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/learning/q_table.h"
 #include "yamabico_rl/learning/state_space.h"
 #include "yamabico_rl/sonar/som_file.h"
@@ -175,15 +175,15 @@ TEST(Policy, SaveLoadRoundTripsExactly) {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-1, 1);
   for (double& v : q.values()) v = u(rng) / 3.0;
-  savePolicy(dir, q, map, 11, "train: {}\n", "{}\n");
-  const Policy p = loadPolicy(dir, {11, 8 + 128});
+  saveTable(dir, q, map, 11, "train: {}\n", "{}\n");
+  const TableFiles p = loadTable(dir, {11, 8 + 128});
   EXPECT_TRUE(p.q == q);
   EXPECT_EQ(p.map.nodeCount(), 8);
   EXPECT_EQ(p.map.weights(), map.weights());
   EXPECT_EQ(p.config_yaml, "train: {}\n");
   // Saving again with another map leaves exactly one map file, the one the table names.
-  savePolicy(dir, q, smallMap(), 11, "", "");
-  EXPECT_NO_THROW(loadPolicy(dir));
+  saveTable(dir, q, smallMap(), 11, "", "");
+  EXPECT_NO_THROW(loadTable(dir));
 }
 
 // The table names the hash of the config.yaml saved with it. While a save changes the config, the
@@ -197,11 +197,11 @@ TEST(Policy, TheTableNamesItsConfig) {
   QTable q(11 * 136, 9);
   q.set(5, 2, 0.25);
   const sonar::KohonenMap map = smallMap();
-  savePolicy(dir, q, map, 11, a, "{\"wall_s\": 1.5}\n");
+  saveTable(dir, q, map, 11, a, "{\"wall_s\": 1.5}\n");
   const std::string table = readText(dir + "/q_table.txt");
-  savePolicy(dir, q, map, 11, a, "{\"wall_s\": 2.5}\n");  // another run's timings: the same table
+  saveTable(dir, q, map, 11, a, "{\"wall_s\": 2.5}\n");  // another run's timings: the same table
   EXPECT_EQ(readText(dir + "/q_table.txt"), table);
-  Policy p = loadPolicy(dir, {11, 136});
+  TableFiles p = loadTable(dir, {11, 136});
   EXPECT_EQ(p.config_yaml, a);
   EXPECT_EQ(p.summary_json, "{\"wall_s\": 2.5,\n  \"q_table\": \"" + contentHash(table) + "\"}\n");
   EXPECT_FALSE(p.summary_stale);
@@ -210,7 +210,7 @@ TEST(Policy, TheTableNamesItsConfig) {
   // A save of config b killed after its config.yaml, before its table: the previous pair loads.
   std::ofstream(dir + "/config.prev.yaml") << a;
   std::ofstream(dir + "/config.yaml") << b;
-  p = loadPolicy(dir, {11, 136});
+  p = loadTable(dir, {11, 136});
   EXPECT_TRUE(p.q == q);
   EXPECT_EQ(p.config_yaml, a);
   // Without the previous config (edited, replaced), the table is refused.
@@ -222,9 +222,9 @@ TEST(Policy, TheTableNamesItsConfig) {
   EXPECT_NE(why.find("cannot read"), std::string::npos) << "accepted a table without its config: " << why;
 
   // The save of b completes: the table names b, and config.prev.yaml is gone.
-  savePolicy(dir, q, map, 11, a, "");
-  savePolicy(dir, q, map, 11, b, "");
-  EXPECT_EQ(loadPolicy(dir, {11, 136}).config_yaml, b);
+  saveTable(dir, q, map, 11, a, "");
+  saveTable(dir, q, map, 11, b, "");
+  EXPECT_EQ(loadTable(dir, {11, 136}).config_yaml, b);
   EXPECT_FALSE(std::ifstream(dir + "/config.prev.yaml").good());
 
   // Version 1: the same table without the hash line.
@@ -233,15 +233,15 @@ TEST(Policy, TheTableNamesItsConfig) {
   text.replace(0, 18, "yamabico_q_table 1");
   text.erase(text.find("config "), text.find("values\n") - text.find("config "));
   std::ofstream(dir + "/q_table.txt") << text;
-  p = loadPolicy(dir, {11, 136});
+  p = loadTable(dir, {11, 136});
   EXPECT_TRUE(p.q == q);
   EXPECT_EQ(p.config_yaml, b);
   std::ofstream(dir + "/config.prev.yaml") << a;  // a version-2 save over it, killed before its table
-  EXPECT_EQ(loadPolicy(dir, {11, 136}).config_yaml, a);
+  EXPECT_EQ(loadTable(dir, {11, 136}).config_yaml, a);
 
   // Saved without a config: a config.yaml left there belongs to no table and is not read.
-  savePolicy(dir, q, map, 11, "", "");
-  EXPECT_EQ(loadPolicy(dir, {11, 136}).config_yaml, "");
+  saveTable(dir, q, map, 11, "", "");
+  EXPECT_EQ(loadTable(dir, {11, 136}).config_yaml, "");
 }
 
 // summary.json names the hash of the table it was saved with. A save killed after its summary and
@@ -252,18 +252,18 @@ TEST(Policy, TheSummaryNamesItsTable) {
   QTable q(11 * 136, 9), r(11 * 136, 9);
   r.set(7, 1, 0.5);
   const sonar::KohonenMap map = smallMap();
-  savePolicy(dir, q, map, 11, "", "{\"run\": 1}\n");
+  saveTable(dir, q, map, 11, "", "{\"run\": 1}\n");
   const std::string table = readText(dir + "/q_table.txt");
   EXPECT_EQ(summaryTableHash(readText(dir + "/summary.json")), contentHash(table));
-  Policy p = loadPolicy(dir, {11, 136});
+  TableFiles p = loadTable(dir, {11, 136});
   EXPECT_EQ(p.summary_json, withTableHash("{\"run\": 1}\n", contentHash(table)));
   EXPECT_FALSE(p.summary_stale);
 
   // The next save (another table) killed after its summary: the table stays, its summary is gone.
-  savePolicy(dir, r, map, 11, "", "{\"run\": 2}\n");
+  saveTable(dir, r, map, 11, "", "{\"run\": 2}\n");
   const std::string next_summary = readText(dir + "/summary.json");
   std::ofstream(dir + "/q_table.txt") << table;
-  p = loadPolicy(dir, {11, 136});
+  p = loadTable(dir, {11, 136});
   EXPECT_TRUE(p.q == q);
   EXPECT_TRUE(p.summary_stale);
   EXPECT_EQ(p.summary_json, "");
@@ -271,7 +271,7 @@ TEST(Policy, TheSummaryNamesItsTable) {
 
   // A summary without the field (written before it existed) loads as it is.
   std::ofstream(dir + "/summary.json") << "{\"run\": 0}\n";
-  p = loadPolicy(dir, {11, 136});
+  p = loadTable(dir, {11, 136});
   EXPECT_FALSE(p.summary_stale);
   EXPECT_EQ(p.summary_json, "{\"run\": 0}\n");
 
@@ -283,7 +283,7 @@ TEST(Policy, TheSummaryNamesItsTable) {
   EXPECT_THROW(withTableHash("{\"q_table\": \"cd\"}", "ab"), PolicyError);
   // A save with such a summary is refused before it writes anything.
   const std::string before = readText(dir + "/q_table.txt");
-  EXPECT_THROW(savePolicy(dir, r, map, 11, "b: 1\n", "[not an object]\n"), PolicyError);
+  EXPECT_THROW(saveTable(dir, r, map, 11, "b: 1\n", "[not an object]\n"), PolicyError);
   EXPECT_EQ(readText(dir + "/q_table.txt"), before);
   EXPECT_FALSE(std::ifstream(dir + "/config.yaml").good());
   EXPECT_EQ(readText(dir + "/summary.json"), "{\"run\": 0}\n");
@@ -299,16 +299,16 @@ TEST(Policy, ASaveRemovesTheTemporariesOfKilledSaves) {
   const char* const kept[] = {"notes.txt", "q_table.txt.tmp.toolong", "mine.yaml.tmp.abcdef", "q_table.txt.bak"};
   for (const char* n : leftovers) std::ofstream(dir + "/" + n) << "x";
   for (const char* n : kept) std::ofstream(dir + "/" + n) << "x";
-  savePolicy(dir, QTable(11 * 136, 9), smallMap(), 11, "", "");
+  saveTable(dir, QTable(11 * 136, 9), smallMap(), 11, "", "");
   for (const char* n : leftovers) EXPECT_FALSE(std::ifstream(dir + "/" + n).good()) << n;
   for (const char* n : kept) EXPECT_TRUE(std::ifstream(dir + "/" + n).good()) << n;
-  EXPECT_NO_THROW(loadPolicy(dir, {11, 136}));
+  EXPECT_NO_THROW(loadTable(dir, {11, 136}));
 }
 
 TEST(Policy, MismatchedOrCorruptPoliciesAreRefused) {
   const std::string dir = tempDir();
   QTable q(11 * 136, 9);
-  savePolicy(dir, q, smallMap(), 11, "", "");
+  saveTable(dir, q, smallMap(), 11, "", "");
   auto refused = [&](const std::string& what) {
     const std::string why = refusal(dir, {11, 136});
     EXPECT_NE(why.find(what), std::string::npos) << "expected '" << what << "', got: '" << why << "'";
@@ -325,7 +325,7 @@ TEST(Policy, MismatchedOrCorruptPoliciesAreRefused) {
   std::ofstream(dir + "/q_table.txt") << "hello\n";
   refused("not a yamabico Q table");
   std::ofstream(dir + "/q_table.txt") << text;
-  EXPECT_NO_THROW(loadPolicy(dir, {11, 136}));
+  EXPECT_NO_THROW(loadTable(dir, {11, 136}));
   const std::string map_name = text.substr(text.find("map ") + 4, text.find(".map") + 4 - text.find("map ") - 4);
   {
     std::ofstream f(dir + "/" + map_name, std::ios::app);

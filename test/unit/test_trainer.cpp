@@ -8,6 +8,7 @@
 #include "yamabico_rl/common/params.h"
 #include "yamabico_rl/learning/baseline.h"
 #include "yamabico_rl/learning/episode.h"
+#include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/learning/trainer.h"
 
 using namespace yamabico_rl;

@@ -24,7 +24,6 @@
  * sonars see nothing behind the robot.
  */
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <random>
 #include <string>
@@ -33,7 +32,7 @@
 #include "yamabico_rl/common/seeds.h"
 #include "yamabico_rl/learning/boltzmann.h"
 #include "yamabico_rl/learning/perception.h"
-#include "yamabico_rl/learning/q_table.h"
+#include "yamabico_rl/learning/state_space.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/sim/world.h"
 
@@ -102,32 +101,8 @@ class Controller {
   virtual void reset() {}
   /** @brief The action (0..8) in the observed state. */
   virtual int act(const Observation& obs, std::mt19937_64& rng) = 0;
-};
-
-/**
- * @brief Boltzmann sampling (temperature > 0) or greedy (temperature 0) over a Q table.
- *
- * With the "visits" schedule and per-state decision counts given (setVisits), a sampling controller
- * uses each state's own temperature scheduledTemperature(boltzmann, visits[s]) instead of the fixed
- * one (which then only switches sampling on, > 0, or off, 0).
- */
-class QController : public Controller {
- public:
-  QController(const QTable& q, const BoltzmannConfig& boltzmann, double temperature)
-      : q_(q), boltzmann_(boltzmann), temperature_(temperature) {}
-  void setTemperature(double t) { temperature_ = t; }
-  double temperature() const { return temperature_; }
-  /** @brief Per-state decision counts for the "visits" schedule (not owned; nullptr: none). */
-  void setVisits(const std::vector<std::uint32_t>* visits) { visits_ = visits; }
-  /** @brief The temperature sampling uses in state s before spread scaling (0: greedy). */
-  double stateTemperature(int s) const;
-  int act(const Observation& obs, std::mt19937_64& rng) override;
-
- private:
-  const QTable& q_;
-  BoltzmannConfig boltzmann_;
-  double temperature_;
-  const std::vector<std::uint32_t>* visits_ = nullptr;
+  /** @brief The exploration in force at the last act() (a Boltzmann temperature, an epsilon; 0: greedy). */
+  virtual double exploration() const { return 0.0; }
 };
 
 struct EpisodeResult {
@@ -147,60 +122,6 @@ struct EpisodeResult {
  */
 bool decisionHolds(const LearnConfig& c, const StateSpace& space, int decision_state, int state, int periods);
 
-/**
- * @brief The learner's side of one-step Q-learning, shared by learning::learn and the policy node so
- * that both update identically: each decision's update with the learning-rate schedule, the per-state
- * decision counts (the "visits" temperature schedule reads them) and the per-(s, a) update counts (the
- * sample-average rate reads them), and, with replay_episodes = K > 0, experience replay (Lin 1992):
- * after each episode the transitions of the last K episodes (this one included) are applied again,
- * newest episode first and each from its last decision to its first, so that a reward reaches the
- * start of the path at once and every lived transition is used K times. Replayed updates are the same
- * one-step rule (at the rate of the pair's last update) and are not counted. Deterministic: no random
- * choice is involved.
- *
- * With lambda > 0 (an option, not the paper) update() applies nothing to the table (it still counts),
- * and endEpisode() moves each decision's Q(s_t, a_t) towards its lambda-return, computed backwards
- * over the episode with the table as it was before the episode:
- *   G_t = r_t + g_t ((1 - lambda) Q(s_t+1, a_t+1) + lambda G_t+1),   G of the last decision =
- *   r (terminal) or r + g max_a Q(s', a) (timeout),
- * i.e. offline Sarsa(lambda) (Loch and Singh 1998: eligibility traces find good memoryless policies
- * where one-step Q-learning is misled by states that look alike). lambda = 1 is Monte Carlo.
- */
-class QLearner {
- public:
-  QLearner(QTable& q, const LearnConfig& c);
-  /** @brief One decision's update, at once (online). */
-  void update(const Transition& tr);
-  /** @brief End of an episode whose transitions (in order) are `episode`: the replay passes, if any. */
-  void endEpisode(const std::vector<Transition>& episode);
-  /** @brief Decisions taken per state (QController::setVisits). */
-  const std::vector<std::uint32_t>& visits() const { return visits_; }
-  /** @brief Updates applied per (s, a), index s * actions + a. */
-  const std::vector<std::uint32_t>& updates() const { return updates_; }
-  const QTable& table() const { return q_; }
-
- private:
-  void apply(const Transition& tr, double alpha);
-  void lambdaReturns(const std::vector<Transition>& episode);
-  QTable& q_;
-  LearnConfig c_;
-  std::vector<std::uint32_t> visits_;
-  std::vector<std::uint32_t> updates_;
-  std::deque<std::vector<Transition>> memory_;  //!< the last replay_episodes episodes, newest last
-};
-
-/**
- * @brief The lambda-return of every decision of an episode (QLearner's formula above), from the
- * table as it is; c.lambda, gamma and discount_per_period are read.
- */
-std::vector<double> lambdaTargets(const QTable& q, const LearnConfig& c, const std::vector<Transition>& episode);
-/**
- * @brief Offline Sarsa(lambda) at a constant rate c.alpha: each decision's Q(s, a) moves towards its
- * lambda-return, from the last decision to the first. QLearner (alpha_min = 0) and the policy node's
- * learn mode both apply an episode this way.
- */
-void applyLambdaReturns(QTable& q, const LearnConfig& c, const std::vector<Transition>& episode);
-
 /** @brief Learning rate of the update of an (s, a) that was updated `updates` times before. */
 double learningRate(const LearnConfig& c, std::uint64_t updates);
 
@@ -210,8 +131,9 @@ double decisionDiscount(const LearnConfig& c, int periods);
 double decisionReward(const LearnConfig& c, sim::Outcome outcome, int periods);
 
 /**
- * @brief Runs one episode from `scenario` to its end. `on_transition`, when given, receives every
- * decision's transition as it completes (the learner updates its table there).
+ * @brief Runs one episode from `scenario` to its end: the simulator and the perception pulled period by
+ * period through a DecisionLoop (decision_loop.h). `on_transition`, when given, receives every decision's
+ * transition as it completes, before the next decision is taken (an online learner updates there).
  */
 EpisodeResult runEpisode(sim::World& world, Perception& perception, const sim::Scenario& scenario,
                          Controller& controller, std::mt19937_64& rng, const LearnConfig& learn,

@@ -6,6 +6,7 @@
  */
 #include <string>
 
+#include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/trainer.h"
 
 namespace yamabico_rl {
@@ -22,6 +23,21 @@ std::string trainSetupToYaml(TrainSetup setup);
 
 /** @brief Reads back the text trainSetupToYaml() wrote (a policy's config.yaml); throws ParamError. */
 TrainSetup trainSetupFromYaml(const std::string& text, const std::string& source);
+
+/** @brief A policy with the configuration it runs under. */
+struct PolicyWithSetup {
+  LoadedPolicy loaded;
+  TrainSetup setup;       //!< the policy's recorded config.yaml, else the fallback
+  bool recorded = false;  //!< setup is the policy's own record
+};
+
+/**
+ * @brief Loads the policy in @p dir and the configuration it was trained under: its config.yaml when it
+ * recorded one, else the package's files in @p config_dir (loadTrainSetup(config_dir, config_dir/train.yaml)),
+ * or the built-in defaults when @p config_dir is empty. Throws PolicyError or ParamError.
+ */
+PolicyWithSetup loadPolicyWithSetup(const std::string& dir, const std::string& config_dir,
+                                    const PolicyExpectation& expect = {});
 
 }  // namespace learning
 }  // namespace yamabico_rl

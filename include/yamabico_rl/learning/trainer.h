@@ -26,10 +26,13 @@
  * the episode's decisions of the states' temperatures ("visits").
  */
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "yamabico_rl/learning/episode.h"
+#include "yamabico_rl/learning/episode_log.h"
+#include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/q_table.h"
 #include "yamabico_rl/sim/sim_config.h"
 #include "yamabico_rl/sonar/som_config.h"
@@ -91,19 +94,6 @@ struct TrainSetup {
   TrainConfig train;
 };
 
-/** @brief One row of learning_curve.csv. */
-struct CurvePoint {
-  long long episode = 0;
-  bool full_task = false;
-  double start_distance = 0.0;  //!< [m] (the full task: the drawn distance)
-  int outcome = 0;              //!< sim::Outcome
-  int steps = 0;
-  int decisions = 0;
-  double temperature = 0.0;
-  double window_success = 0.0;  //!< full-task success rate over the window so far
-  double wall_s = 0.0;
-};
-
 struct TrainSummary {
   long long episodes = 0;
   long long full_task_episodes = 0;
@@ -120,11 +110,11 @@ struct TrainSummary {
   double steps_per_s = 0.0;      //!< learning control periods per second
 };
 
-/** @brief The result of a run: the table, the map it was learned with, the curve and the summary. */
+/** @brief The result of a run: the map, the policy learned with it, the episode log and the summary. */
 struct TrainResult {
   sonar::KohonenMap map;
-  QTable q;
-  std::vector<CurvePoint> curve;
+  std::unique_ptr<Policy> policy;
+  EpisodeLog log;
   TrainSummary summary;
 };
 
@@ -140,8 +130,14 @@ TrainResult train(const TrainSetup& setup, const std::function<void(const std::s
                   const volatile bool* stop = nullptr);
 
 /**
- * @brief Q-learning alone on a given map, starting from `q` (all zero for a fresh run).
+ * @brief Learning alone: `policy` (configured here with setup.train.learn) learns over episodes run on copies
+ * of `prototype` (the perception, with its map), recorded in `log`, until the stop rule or a limit.
  */
+void learn(const TrainSetup& setup, const Perception& prototype, Policy& policy, EpisodeLog& log,
+           TrainSummary& summary, const std::function<void(const std::string&)>& progress = {},
+           const volatile bool* stop = nullptr);
+
+/** @brief The same for a Q table on a given map, starting from `q` (all zero for a fresh run); rows appended to `curve`. */
 void learn(const TrainSetup& setup, const sonar::KohonenMap& map, QTable& q, std::vector<CurvePoint>& curve,
            TrainSummary& summary, const std::function<void(const std::string&)>& progress = {},
            const volatile bool* stop = nullptr);

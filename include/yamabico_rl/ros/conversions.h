@@ -8,7 +8,11 @@
 #include <std_msgs/Header.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/Scenario.h"
+#include "yamabico_rl/SonarState.h"
+#include "yamabico_rl/TargetObservation.h"
+#include "yamabico_rl/learning/online_agent.h"
 #include "yamabico_rl/sim/camera_model.h"
 #include "yamabico_rl/sim/sim_config.h"
 #include "yamabico_rl/sim/types.h"
@@ -30,5 +34,18 @@ sensor_msgs::CameraInfo cameraInfo(const sim::CameraIntrinsics& k, const std_msg
 
 /** @brief Markers of the field (floor, walls), the target and the obstacle, in the map frame. */
 visualization_msgs::MarkerArray worldMarkers(const sim::SimConfig& c, const sim::Scenario& s, const ros::Time& t);
+
+/** @brief A ROS time as the agent's integer nanoseconds, and back. */
+inline learning::Stamp toStamp(const ros::Time& t) { return static_cast<learning::Stamp>(t.toNSec()); }
+inline ros::Time toRosTime(learning::Stamp s) {
+  ros::Time t;
+  t.fromNSec(static_cast<uint64_t>(s < 0 ? 0 : s));
+  return t;
+}
+
+/** @brief The tracker's observation, the quantizer's state and an episode event as q_policy's agent reads them. */
+learning::VisionInput toVisionInput(const TargetObservation& m);
+learning::SonarInput toSonarInput(const SonarState& m);
+learning::EpisodeInput toEpisodeInput(const EpisodeEvent& m);
 
 }  // namespace yamabico_rl

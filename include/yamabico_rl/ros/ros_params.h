@@ -26,11 +26,8 @@ class Reader {
   void operator()(const std::string& name, int& v, double, double, const char*) { get(name, v); }
   void operator()(const std::string& name, bool& v, double, double, const char*) { get(name, v); }
   void operator()(const std::string& name, std::string& v, double, double, const char*) { get(name, v); }
-  void operator()(const std::string& name, int64_t& v, double, double, const char*) {
-    int i = static_cast<int>(v);
-    get(name, i);
-    v = i;
-  }
+  void operator()(const std::string& name, int64_t& v, double, double, const char*) { getInteger(name, v); }
+  void operator()(const std::string& name, long long& v, double, double, const char*) { getInteger(name, v); }
   const std::set<std::string>& known() const { return known_; }
 
  private:
@@ -41,6 +38,13 @@ class Reader {
     if (!nh_.getParam(name, v)) {
       throw ParamError("parameter '" + nh_.resolveName(name) + "' has the wrong type");
     }
+  }
+  /** XmlRpc integers are 32-bit: read as int, widened. */
+  template <class T>
+  void getInteger(const std::string& name, T& v) {
+    int i = static_cast<int>(v);
+    get(name, i);
+    v = i;
   }
   ros::NodeHandle nh_;
   std::set<std::string> known_;

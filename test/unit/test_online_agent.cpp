@@ -1,8 +1,11 @@
-// PolicyAgent (the q_policy node's logic, no master): the lockstep graph is played in process
+// learning::OnlineAgent (the q_policy node's logic, no master): the lockstep graph is played in process
 // (simulator, tracker and quantizer on the core objects, each topic a queue) and its messages are
 // delivered to the agent in many different orders; the agent must learn exactly the table of
 // learning::learn, answer repeated stamps without a second decision, recover from late episode
-// events without ever sending two commands for one control period, and act greedily in execute mode.
+// events without ever sending two commands for one control period, and act greedily in execute mode;
+// the real-time pairing's out-of-order rule, the camera stamp each step carries (the latency's start),
+// and the restart of the pairing after the clock jumped back; a policy that is not a table runs
+// through the same agent and through runEpisode.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,18 +15,31 @@
 #include "yamabico_rl/common/seeds.h"
 #include "yamabico_rl/learning/train_setup.h"
 #include "yamabico_rl/learning/trainer.h"
-#include "yamabico_rl/ros/policy_ros.h"
+#include "yamabico_rl/learning/online_agent.h"
+#include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/sim/world.h"
 #include "yamabico_rl/sonar/som_file.h"
 #include "yamabico_rl/vision/blob_tracker.h"
 
 using namespace yamabico_rl;
+using namespace yamabico_rl::learning;
 
 namespace {
 
 const std::string kConfig = std::string(YAMABICO_SOURCE_DIR) + "/config";
 const std::string kMap = kConfig + "/maps/default_12x8.map";
+
+/** A table policy over @p map. */
+std::unique_ptr<Policy> table(learning::QTable q, const sonar::KohonenMap& map) {
+  return std::make_unique<TablePolicy>(std::move(q), map);
+}
+/** A table policy over a map of as many nodes as the table needs (its weights do not matter here). */
+std::unique_ptr<Policy> table(learning::QTable q) {
+  const int nodes = q.states() / vision::kNumVisionStates - sonar::kNearCodes;
+  return table(std::move(q), sonar::KohonenMap(nodes, 1, sonar::Topology::kRectangular, sonar::kFrontSonars, 2.5));
+}
+const learning::QTable& tableOf(const OnlineAgent& agent) { return dynamic_cast<const TablePolicy&>(agent.policy()).table(); }
 
 learning::TrainSetup shortRun(int seed, long long episodes, int max_steps) {
   learning::TrainSetup s = learning::loadTrainSetup(kConfig, kConfig + "/train.yaml");
@@ -42,8 +58,8 @@ learning::TrainSetup shortRun(int seed, long long episodes, int max_steps) {
   return s;
 }
 
-AgentConfig agentConfig(const learning::TrainSetup& s) {
-  AgentConfig a;
+OnlineAgentConfig agentConfig(const learning::TrainSetup& s) {
+  OnlineAgentConfig a;
   a.learn = true;
   a.seed = static_cast<uint64_t>(s.train.seed);
   a.learning = s.train.learn;
@@ -75,7 +91,7 @@ class PlayedGraph {
         quantizer_(map, setup.quantizer), order_(o.order_seed) {}
 
   /** Runs until the agent is done; returns false if the graph stalled. */
-  bool run(PolicyAgent& agent) {
+  bool run(OnlineAgent& agent) {
     startEpisode();
     publish();
     long long guard = 0;
@@ -100,10 +116,10 @@ class PlayedGraph {
 
  private:
   struct Stamped {
-    ros::Time stamp;
+    Stamp stamp;
   };
 
-  ros::Time stamp() const { return ros::Time(1.0) + ros::Duration(world_.time()); }
+  Stamp stamp() const { return stampFromSeconds(1.0 + world_.time()); }
 
   void startEpisode() {
     sim::ScenarioGenerator gen(setup_.sim, streamSeed(static_cast<uint64_t>(setup_.train.seed), episode_, kStreamScenario));
@@ -112,7 +128,7 @@ class PlayedGraph {
 
   /** The sensors of the current world at the current stamp, through the tracker and the quantizer. */
   void publish() {
-    const ros::Time t = stamp();
+    const Stamp t = stamp();
     std::vector<double> ranges;
     world_.sonarRanges(ranges);
     for (double& r : ranges) r = static_cast<float>(r);  // yamabico_rl/SonarArray carries float32
@@ -189,7 +205,7 @@ class PlayedGraph {
   }
 
   /** Delivers the head of one queue, chosen at random (each topic keeps its own order). */
-  std::vector<AgentStep> deliverOne(PolicyAgent& agent) {
+  std::vector<AgentStep> deliverOne(OnlineAgent& agent) {
     if (o_.kick_prob > 0 && waiting_ && std::bernoulli_distribution(o_.kick_prob)(order_)) {
       publish();
       ++kicks_;
@@ -201,9 +217,9 @@ class PlayedGraph {
     int c = choices[std::uniform_int_distribution<size_t>(0, choices.size() - 1)(order_)];
     if (!o_.allow_late && !events_.empty() && c != 2) {
       // Deliver the event before the half that would complete its terminal pair.
-      const ros::Time te = events_.front().stamp;
+      const Stamp te = events_.front().stamp;
       const bool other_half_in = c == 0 ? sonar_delivered_at_(te) : obs_delivered_at_(te);
-      const ros::Time th = c == 0 ? obs_.front().stamp : sonar_.front().stamp;
+      const Stamp th = c == 0 ? obs_.front().stamp : sonar_.front().stamp;
       if (th == te && other_half_in) c = 2;
     }
     if (c == 0) {
@@ -223,12 +239,12 @@ class PlayedGraph {
     return agent.addEpisode(e);
   }
 
-  static void noteDelivered(std::map<ros::Time, int>& m, const ros::Time& t) {
+  static void noteDelivered(std::map<Stamp, int>& m, const Stamp& t) {
     ++m[t];
     while (m.size() > 4) m.erase(m.begin());
   }
-  bool obs_delivered_at_(const ros::Time& t) const { return delivered_obs_.count(t) > 0; }
-  bool sonar_delivered_at_(const ros::Time& t) const { return delivered_sonar_.count(t) > 0; }
+  bool obs_delivered_at_(const Stamp& t) const { return delivered_obs_.count(t) > 0; }
+  bool sonar_delivered_at_(const Stamp& t) const { return delivered_sonar_.count(t) > 0; }
 
   learning::TrainSetup setup_;
   GraphOptions o_;
@@ -240,10 +256,10 @@ class PlayedGraph {
   std::deque<VisionInput> obs_;
   std::deque<SonarInput> sonar_;
   std::deque<EpisodeInput> events_;
-  std::map<ros::Time, int> delivered_obs_, delivered_sonar_;
+  std::map<Stamp, int> delivered_obs_, delivered_sonar_;
   bool tracker_reset_pending_ = false, tracker_reset_after_ = false;
   bool waiting_ = false;
-  ros::Time last_sent_;
+  Stamp last_sent_;
   uint64_t episode_ = 0;
   long long commands_ = 0, unexpected_ = 0, kicks_ = 0;
 };
@@ -270,7 +286,7 @@ long long differing(const learning::QTable& a, const learning::QTable& b) {
 
 }  // namespace
 
-TEST(PolicyAgent, EveryArrivalOrderLearnsTheInProcessTable) {
+TEST(OnlineAgent, EveryArrivalOrderLearnsTheInProcessTable) {
   const sonar::KohonenMap map = sonar::loadSomMap(kMap);
   const int sonar_states = map.nodeCount() + sonar::kNearCodes;
   // The paper's decision structure and the trainer's options: per-state temperatures, a repeated
@@ -290,21 +306,21 @@ TEST(PolicyAgent, EveryArrivalOrderLearnsTheInProcessTable) {
     o.event_first = order % 2 == 1;  // both orders the simulator might publish in
     o.kick_prob = order >= 3 ? 0.01 : 0.0;
     o.lose_command_prob = order >= 5 ? 0.01 : 0.0;
-    PolicyAgent agent(agentConfig(s), learning::QTable(vision::kNumVisionStates * sonar_states, 9, s.train.learn.initial_q),
+    OnlineAgent agent(agentConfig(s), table(learning::QTable(vision::kNumVisionStates * sonar_states, 9, s.train.learn.initial_q), map),
                       sonar_states);
     PlayedGraph g(s, map, o);
     ASSERT_TRUE(g.run(agent)) << "order " << order << ": the graph stalled";
-    EXPECT_EQ(agent.counters().episodes, 30u);
+    EXPECT_EQ(agent.log().episodes(), 30);
     EXPECT_EQ(agent.counters().late_events, 0u);
     EXPECT_EQ(g.unexpectedCommands(), 0);
-    EXPECT_EQ(differing(agent.table(), ref.q), 0)
+    EXPECT_EQ(differing(tableOf(agent), ref.q), 0)
         << "variant " << variant << " order " << order << " (kicks " << g.kicks() << ")";
-    EXPECT_EQ(agent.counters().successes + agent.counters().collisions + agent.counters().timeouts, 30u);
+    EXPECT_EQ(agent.log().successes() + agent.log().collisions() + agent.log().timeouts(), 30);
   }
   }
 }
 
-TEST(PolicyAgent, LateEpisodeEventsAreRecoveredWithoutADoubleCommand) {
+TEST(OnlineAgent, LateEpisodeEventsAreRecoveredWithoutADoubleCommand) {
   const sonar::KohonenMap map = sonar::loadSomMap(kMap);
   const int sonar_states = map.nodeCount() + sonar::kNearCodes;
   const learning::TrainSetup s = shortRun(3, 30, 80);
@@ -314,12 +330,12 @@ TEST(PolicyAgent, LateEpisodeEventsAreRecoveredWithoutADoubleCommand) {
     o.order_seed = order;
     o.allow_late = true;
     o.event_first = false;
-    PolicyAgent agent(agentConfig(s), learning::QTable(vision::kNumVisionStates * sonar_states, 9), sonar_states);
+    OnlineAgent agent(agentConfig(s), table(learning::QTable(vision::kNumVisionStates * sonar_states, 9), map), sonar_states);
     PlayedGraph g(s, map, o);
     ASSERT_TRUE(g.run(agent)) << "order " << order;
     EXPECT_EQ(g.unexpectedCommands(), 0) << "two commands for one control period";
-    EXPECT_EQ(agent.counters().episodes, 30u);
-    EXPECT_GT(agent.table().touched(), 0);
+    EXPECT_EQ(agent.log().episodes(), 30);
+    EXPECT_GT(tableOf(agent).touched(), 0);
     late += static_cast<long long>(agent.counters().late_events);
   }
   EXPECT_GT(late, 0) << "the test should have produced late events";
@@ -328,7 +344,7 @@ TEST(PolicyAgent, LateEpisodeEventsAreRecoveredWithoutADoubleCommand) {
 namespace {
 VisionInput vis(double t, int state, bool visible = true, double cx = 0.5) {
   VisionInput v;
-  v.stamp = ros::Time(t);
+  v.stamp = stampFromSeconds(t);
   v.state = state;
   v.visible = visible;
   v.cx_norm = cx;
@@ -336,30 +352,30 @@ VisionInput vis(double t, int state, bool visible = true, double cx = 0.5) {
 }
 SonarInput son(double t, int state) {
   SonarInput s;
-  s.stamp = ros::Time(t);
+  s.stamp = stampFromSeconds(t);
   s.state = state;
   return s;
 }
 EpisodeInput ev(double t, uint32_t episode, sim::Outcome o) {
   EpisodeInput e;
-  e.stamp = ros::Time(t);
+  e.stamp = stampFromSeconds(t);
   e.episode = episode;
   e.outcome = o;
   return e;
 }
 }  // namespace
 
-TEST(PolicyAgent, ExecuteModeIsGreedyAndCarriesStamps) {
+TEST(OnlineAgent, ExecuteModeIsGreedyAndCarriesStamps) {
   const int sonar_states = 96 + 128;
   learning::QTable q(11 * sonar_states, 9);
   learning::StateSpace sp(11, sonar_states);
   q.set(sp.index(4, 10), 8, 0.9);   // centre_medium, far 10: forward
   q.set(sp.index(0, 10), 3, 0.5);   // left_small: turn left (St/Bw ... whatever is largest)
   q.set(sp.index(9, 200), 1, 0.7);  // lost_left, near: Bw/St
-  AgentConfig c;
+  OnlineAgentConfig c;
   c.learn = false;
   c.learning.repeat_until_change = false;
-  PolicyAgent agent(c, q, sonar_states);
+  OnlineAgent agent(c, table(q), sonar_states);
   auto one = [](const std::vector<AgentStep>& v) {
     EXPECT_EQ(v.size(), 1u);
     return v.empty() ? AgentStep() : v[0];
@@ -368,13 +384,13 @@ TEST(PolicyAgent, ExecuteModeIsGreedyAndCarriesStamps) {
   AgentStep st = one(agent.addVision(vis(1.0, 4)));
   EXPECT_EQ(st.role, AgentStep::Role::kDecide);
   EXPECT_EQ(st.action, 8);
-  EXPECT_EQ(st.stamp, ros::Time(1.0));
+  EXPECT_EQ(st.stamp, stampFromSeconds(1.0));
   EXPECT_EQ(st.state, sp.index(4, 10));
   // The other order of halves.
   EXPECT_TRUE(agent.addVision(vis(1.2, 0, true, 0.1)).empty());
   st = one(agent.addSonar(son(1.2, 10)));
   EXPECT_EQ(st.action, 3);
-  EXPECT_EQ(st.stamp, ros::Time(1.2));
+  EXPECT_EQ(st.stamp, stampFromSeconds(1.2));
   // Not visible: lost on the left (last seen at x 0.1), whatever the tracker says.
   EXPECT_TRUE(agent.addVision(vis(1.4, 10, false)).empty());
   st = one(agent.addSonar(son(1.4, 200)));
@@ -393,7 +409,7 @@ TEST(PolicyAgent, ExecuteModeIsGreedyAndCarriesStamps) {
   // An unvisited state: ties broken at random but reproducibly.
   agent.addVision(vis(1.6, 5));
   const int a1 = one(agent.addSonar(son(1.6, 50))).action;
-  PolicyAgent again(c, q, sonar_states);
+  OnlineAgent again(c, table(q), sonar_states);
   for (double t : {1.0, 1.2, 1.4}) {
     again.addVision(vis(t, 4));
     again.addSonar(son(t, 10));
@@ -403,7 +419,7 @@ TEST(PolicyAgent, ExecuteModeIsGreedyAndCarriesStamps) {
   EXPECT_THROW(agent.addSonar(son(2.0, sonar_states)), std::out_of_range);
 }
 
-TEST(PolicyAgent, EpisodeBoundaryInEveryOrder) {
+TEST(OnlineAgent, EpisodeBoundaryInEveryOrder) {
   // Terminal pair and first pair share the stamp 2.0; the event may come before, between or after
   // the halves of the first pair, and before or after either half of the terminal pair (but before
   // the terminal pair is complete).
@@ -413,7 +429,7 @@ TEST(PolicyAgent, EpisodeBoundaryInEveryOrder) {
   q.set(sp.index(4, 10), 8, 0.5);
   q.set(sp.index(9, 11), 0, 0.5);
   q.set(sp.index(10, 11), 2, 0.5);
-  AgentConfig c;
+  OnlineAgentConfig c;
   c.learn = false;
   c.vision.default_lost_side = "left";
   // Every order that keeps each topic's own order (1 before 3, 2 before 4) and brings the event
@@ -424,7 +440,7 @@ TEST(PolicyAgent, EpisodeBoundaryInEveryOrder) {
     auto pos = [&](int x) { return std::find(order.begin(), order.end(), x) - order.begin(); };
     if (pos(1) > pos(3) || pos(2) > pos(4) || pos(0) > std::max(pos(1), pos(2))) continue;
     ++tried;
-    PolicyAgent agent(c, q, sonar_states);
+    OnlineAgent agent(c, table(q), sonar_states);
     agent.addVision(vis(1.8, 4, true, 0.9));  // seen on the right
     ASSERT_EQ(agent.addSonar(son(1.8, 10)).at(0).action, 8);
     // 0 event, 1 terminal vision (target lost: right side remembered), 2 terminal sonar,
@@ -454,80 +470,84 @@ TEST(PolicyAgent, EpisodeBoundaryInEveryOrder) {
   EXPECT_EQ(tried, 14);
 }
 
-TEST(PolicyAgent, ApproximatePairingForRealTime) {
+TEST(OnlineAgent, ApproximatePairingForRealTime) {
   const int sonar_states = 96 + 128;
   learning::StateSpace sp(11, sonar_states);
   learning::QTable q(11 * sonar_states, 9);
   q.set(sp.index(4, 10), 8, 0.5);
-  AgentConfig c;
+  OnlineAgentConfig c;
   c.learn = false;
   c.sync_tolerance = 0.05;
   c.learning.repeat_until_change = false;
-  PolicyAgent agent(c, q, sonar_states);
+  OnlineAgent agent(c, table(q), sonar_states);
   EXPECT_TRUE(agent.addSonar(son(1.00, 10)).empty());
   EXPECT_TRUE(agent.addVision(vis(1.10, 4)).empty());  // 0.1 s apart: the sonar state is dropped
   const std::vector<AgentStep> st = agent.addSonar(son(1.12, 10));
   ASSERT_EQ(st.size(), 1u);
   EXPECT_EQ(st[0].action, 8);
-  EXPECT_EQ(st[0].stamp, ros::Time(1.12));
+  EXPECT_EQ(st[0].stamp, stampFromSeconds(1.12));
   const std::vector<AgentStep> end = agent.addEpisode(ev(1.2, 0, sim::Outcome::Success));
   ASSERT_EQ(end.size(), 1u);
   EXPECT_EQ(end[0].role, AgentStep::Role::kTerminal);
-  EXPECT_EQ(agent.counters().successes, 1u);
+  EXPECT_EQ(agent.log().successes(), 1);
 }
 
-TEST(PolicyAgent, LearnModeRefusesTheTrainersOnlyOptions) {
-  const int sonar_states = 96 + 128;
-  for (int k = 0; k < 2; ++k) {
-    AgentConfig c;
-    c.learn = true;
-    if (k == 0) c.learning.replay_episodes = 5;
-    if (k == 1) c.learning.alpha_min = 0.05;
-    try {
-      PolicyAgent agent(c, learning::QTable(11 * sonar_states, 9), sonar_states);
-      ADD_FAILURE() << "option " << k << " accepted in learn mode";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("constant alpha"), std::string::npos) << e.what();
-    }
-    c.learn = false;  // executing a table learned with them is fine
-    EXPECT_NO_THROW(PolicyAgent(c, learning::QTable(11 * sonar_states, 9), sonar_states));
+// The trainer's options (experience replay, sample-average learning rates) are the learner's, whoever runs
+// the loop: learning through the agent gives the in-process table with them too.
+TEST(OnlineAgent, LearnModeWithReplayAndSampleAverageRatesLearnsTheInProcessTable) {
+  const sonar::KohonenMap map = sonar::loadSomMap(kMap);
+  const int sonar_states = map.nodeCount() + sonar::kNearCodes;
+  for (int variant = 0; variant < 2; ++variant) {
+    learning::TrainSetup s = shortRun(5, 20, 80);
+    s.train.learn.lambda = 0.0;  // one-step updates online, then the replay passes at each episode's end
+    if (variant == 0) s.train.learn.replay_episodes = 3;
+    if (variant == 1) s.train.learn.alpha_min = 0.05;
+    const InProcess ref = inProcess(s, map);
+    ASSERT_GT(ref.q.touched(), 50);
+    GraphOptions o;
+    o.order_seed = 7 + variant;
+    OnlineAgent agent(agentConfig(s), table(learning::QTable(vision::kNumVisionStates * sonar_states, 9), map), sonar_states);
+    PlayedGraph g(s, map, o);
+    ASSERT_TRUE(g.run(agent)) << "variant " << variant << ": the graph stalled";
+    EXPECT_EQ(agent.log().episodes(), 20);
+    EXPECT_EQ(differing(tableOf(agent), ref.q), 0) << "variant " << variant;
   }
 }
 
 // lambda > 0: nothing changes during the episode; at its end every decision moves towards its
 // lambda-return (learning::applyLambdaReturns, as the in-process trainer does).
-TEST(PolicyAgent, LearnModeWithLambdaAppliesTheReturnsAtTheEpisodesEnd) {
+TEST(OnlineAgent, LearnModeWithLambdaAppliesTheReturnsAtTheEpisodesEnd) {
   const int sonar_states = 96 + 128;
   learning::StateSpace sp(11, sonar_states);
-  AgentConfig c;
+  OnlineAgentConfig c;
   c.learn = true;
   c.learning.alpha = 0.5;
   c.learning.gamma = 0.9;
   c.learning.discount_per_period = false;
   c.learning.lambda = 0.5;
   c.learning.repeat_until_change = false;
-  PolicyAgent agent(c, learning::QTable(11 * sonar_states, 9), sonar_states);
+  OnlineAgent agent(c, table(learning::QTable(11 * sonar_states, 9)), sonar_states);
   agent.addVision(vis(1.0, 4));
   const int a0 = agent.addSonar(son(1.0, 10)).at(0).action;
   agent.addVision(vis(1.2, 5));
   const int a1 = agent.addSonar(son(1.2, 10)).at(0).action;
   EXPECT_EQ(agent.counters().updates, 1u);  // counted ...
-  EXPECT_EQ(agent.table().touched(), 0);    // ... not applied yet
+  EXPECT_EQ(tableOf(agent).touched(), 0);    // ... not applied yet
   agent.addEpisode(ev(1.4, 0, sim::Outcome::Success));
   agent.addVision(vis(1.4, 3));
   agent.addSonar(son(1.4, 10));
   // G1 = 1 (terminal); G0 = 0 + 0.9 ((1 - 0.5) Q(s1, a1) + 0.5 G1) = 0.45 with Q(s1, a1) = 0 before.
-  EXPECT_DOUBLE_EQ(agent.table().q(sp.index(5, 10), a1), 0.5);
-  EXPECT_DOUBLE_EQ(agent.table().q(sp.index(4, 10), a0), 0.5 * 0.45);
-  EXPECT_EQ(agent.table().touched(), 2);
+  EXPECT_DOUBLE_EQ(tableOf(agent).q(sp.index(5, 10), a1), 0.5);
+  EXPECT_DOUBLE_EQ(tableOf(agent).q(sp.index(4, 10), a0), 0.5 * 0.45);
+  EXPECT_EQ(tableOf(agent).touched(), 2);
 }
 
 // timeout_terminal: a timeout ends the episode in a state of value 0 instead of bootstrapping.
-TEST(PolicyAgent, TimeoutTerminalStopsTheBootstrapOfATimeout) {
+TEST(OnlineAgent, TimeoutTerminalStopsTheBootstrapOfATimeout) {
   const int sonar_states = 96 + 128;
   learning::StateSpace sp(11, sonar_states);
   for (const bool terminal : {false, true}) {
-    AgentConfig c;
+    OnlineAgentConfig c;
     c.learn = true;
     c.learning.alpha = 0.5;
     c.learning.gamma = 0.9;
@@ -536,45 +556,45 @@ TEST(PolicyAgent, TimeoutTerminalStopsTheBootstrapOfATimeout) {
     c.learning.timeout_terminal = terminal;
     learning::QTable q(11 * sonar_states, 9);
     q.set(sp.index(5, 10), 8, 1.0);  // the state the timeout stops in has a value
-    PolicyAgent agent(c, q, sonar_states);
+    OnlineAgent agent(c, table(q), sonar_states);
     agent.addVision(vis(1.0, 4));
     const int a = agent.addSonar(son(1.0, 10)).at(0).action;
     agent.addEpisode(ev(1.2, 0, sim::Outcome::Timeout));
     agent.addVision(vis(1.2, 5));
     agent.addSonar(son(1.2, 10));
-    EXPECT_DOUBLE_EQ(agent.table().q(sp.index(4, 10), a), terminal ? 0.0 : 0.5 * 0.9 * 1.0) << terminal;
+    EXPECT_DOUBLE_EQ(tableOf(agent).q(sp.index(4, 10), a), terminal ? 0.0 : 0.5 * 0.9 * 1.0) << terminal;
   }
 }
 
 // reverse_actions false: the three backward moves are never commanded, even where they are best.
-TEST(PolicyAgent, WithoutReverseActionsTheBackwardMovesAreNeverCommanded) {
+TEST(OnlineAgent, WithoutReverseActionsTheBackwardMovesAreNeverCommanded) {
   const int sonar_states = 96 + 128;
   learning::StateSpace sp(11, sonar_states);
   learning::QTable q(11 * sonar_states, 9);
   q.set(sp.index(4, 10), 0, 0.9);  // Bw/Bw
   q.set(sp.index(4, 10), 6, 0.3);  // Fw/Bw, a turn in place: allowed
-  AgentConfig c;
+  OnlineAgentConfig c;
   c.learn = false;
   c.learning.repeat_until_change = false;
   c.learning.reverse_actions = false;
-  PolicyAgent agent(c, q, sonar_states);
+  OnlineAgent agent(c, table(q), sonar_states);
   agent.addVision(vis(1.0, 4));
   EXPECT_EQ(agent.addSonar(son(1.0, 10)).at(0).action, 6);
   c.learning.reverse_actions = true;
-  PolicyAgent all(c, q, sonar_states);
+  OnlineAgent all(c, table(q), sonar_states);
   all.addVision(vis(1.0, 4));
   EXPECT_EQ(all.addSonar(son(1.0, 10)).at(0).action, 0);
 }
 
-TEST(PolicyAgent, LearnModeStopsAtMaxEpisodesAndUpdatesOnTheTerminalState) {
+TEST(OnlineAgent, LearnModeStopsAtMaxEpisodesAndUpdatesOnTheTerminalState) {
   const int sonar_states = 96 + 128;
   learning::StateSpace sp(11, sonar_states);
-  AgentConfig c;
+  OnlineAgentConfig c;
   c.learn = true;
   c.max_episodes = 1;
   c.learning.alpha = 0.5;
   c.learning.repeat_until_change = true;
-  PolicyAgent agent(c, learning::QTable(11 * sonar_states, 9), sonar_states);
+  OnlineAgent agent(c, table(learning::QTable(11 * sonar_states, 9)), sonar_states);
   agent.addVision(vis(1.0, 4));
   const int a = agent.addSonar(son(1.0, 10)).at(0).action;
   // Same state: the action is held (no update yet).
@@ -587,11 +607,194 @@ TEST(PolicyAgent, LearnModeStopsAtMaxEpisodesAndUpdatesOnTheTerminalState) {
   agent.addEpisode(ev(1.4, 0, sim::Outcome::Success));
   agent.addVision(vis(1.4, 5));
   agent.addSonar(son(1.4, 10));
-  EXPECT_DOUBLE_EQ(agent.table().q(sp.index(4, 10), a), 0.5);
+  EXPECT_DOUBLE_EQ(tableOf(agent).q(sp.index(4, 10), a), 0.5);
   EXPECT_TRUE(agent.done());
   // Done: the next episode's first state gets no command.
   agent.addVision(vis(1.4, 4));
   const std::vector<AgentStep> idle = agent.addSonar(son(1.4, 10));
   ASSERT_EQ(idle.size(), 1u);
   EXPECT_EQ(idle[0].role, AgentStep::Role::kIdle);
+}
+
+// --- real-time pairing and clock jumps -------------------------------------------------------------------
+
+namespace {
+
+constexpr int kSonarStates = 96 + 128;
+
+VisionInput rtVis(double t, int state = 4, bool visible = true, double cx = 0.5) {
+  VisionInput v;
+  v.stamp = stampFromSeconds(t);
+  v.state = state;
+  v.visible = visible;
+  v.cx_norm = cx;
+  v.size_measure = 0.3;
+  return v;
+}
+
+SonarInput rtSon(double t, int state = 10) {
+  SonarInput s;
+  s.stamp = stampFromSeconds(t);
+  s.state = state;
+  return s;
+}
+
+OnlineAgentConfig rtConfig(double sync_tolerance) {
+  OnlineAgentConfig c;
+  c.learn = false;
+  c.learning.repeat_until_change = false;
+  c.sync_tolerance = sync_tolerance;
+  return c;
+}
+
+}  // namespace
+
+TEST(OnlineAgent, RealTimePairingDropsOutOfOrderHalvesAndCarriesTheCameraStamp) {
+  OnlineAgent agent(rtConfig(0.05), table(learning::QTable(11 * kSonarStates, 9)), kSonarStates);
+  EXPECT_TRUE(agent.addVision(rtVis(10.00)).empty());
+  std::vector<AgentStep> st = agent.addSonar(rtSon(10.01));
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0].stamp, stampFromSeconds(10.01));         // the later half
+  EXPECT_EQ(st[0].vision_stamp, stampFromSeconds(10.00));  // the camera frame's
+  EXPECT_EQ(agent.lastReleasedStamp(), stampFromSeconds(10.01));
+  // An observation older than the last one seen: dropped, the sonar half waits for a fresh one.
+  EXPECT_TRUE(agent.addVision(rtVis(9.95)).empty());
+  EXPECT_EQ(agent.counters().out_of_order, 1u);
+  EXPECT_TRUE(agent.addSonar(rtSon(10.10)).empty());
+  EXPECT_TRUE(agent.addSonar(rtSon(10.05)).empty());  // older than the sonar 10.10: dropped too
+  EXPECT_EQ(agent.counters().out_of_order, 2u);
+  st = agent.addVision(rtVis(10.10));
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0].stamp, stampFromSeconds(10.10));
+  EXPECT_EQ(agent.counters().states, 2u);
+  // A camera frame older than the last pair but newer than the last frame is fresh (the sensors'
+  // phases differ): accepted.
+  EXPECT_TRUE(agent.addSonar(rtSon(10.20)).empty());
+  st = agent.addVision(rtVis(10.18));
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0].vision_stamp, stampFromSeconds(10.18));
+}
+
+TEST(OnlineAgent, ExactPairingRestartsAfterAClockJumpBack) {
+  OnlineAgent agent(rtConfig(0.0), table(learning::QTable(11 * kSonarStates, 9)), kSonarStates);
+  for (double t : {100.0, 100.2}) {
+    agent.addVision(rtVis(t));
+    ASSERT_EQ(agent.addSonar(rtSon(t)).size(), 1u);
+  }
+  EXPECT_EQ(agent.addVision(rtVis(100.2, 4)).size(), 0u);  // half of a repetition
+  // Before the restart, the new time line is stale.
+  agent.addVision(rtVis(1.0));
+  EXPECT_TRUE(agent.addSonar(rtSon(1.0)).empty());
+  EXPECT_EQ(agent.counters().stale_messages, 2u);
+  agent.restartPairing();  // the node saw /clock go back
+  EXPECT_EQ(agent.counters().clock_jumps, 1u);
+  EXPECT_EQ(agent.lastReleasedStamp(), 0);
+  // The new time line pairs as from the start; the half left pending before the jump is gone.
+  agent.addVision(rtVis(1.0));
+  std::vector<AgentStep> st = agent.addSonar(rtSon(1.0));
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0].role, AgentStep::Role::kDecide);
+  EXPECT_EQ(st[0].stamp, stampFromSeconds(1.0));
+  agent.addVision(rtVis(1.2));
+  EXPECT_EQ(agent.addSonar(rtSon(1.2)).size(), 1u);
+  EXPECT_EQ(agent.counters().states, 4u);
+}
+
+// --- a policy that is not a table -------------------------------------------------------------------------
+
+namespace {
+
+/**
+ * A test double of the policy interface: a hand-written rule over the vision state (turn towards the
+ * target, drive when it is centred, spin at random when it is lost) that records every transition it is
+ * given to learn from, and every episode end.
+ */
+class RecordingPolicy : public Policy {
+ public:
+  explicit RecordingPolicy(const sonar::KohonenMap& map) : map_(map) {}
+  struct Controller : learning::Controller {
+    int act(const Observation& obs, std::mt19937_64& rng) override {
+      if (obs.vision >= vision::kNumSeenStates) return std::bernoulli_distribution(0.5)(rng) ? 2 : 6;
+      const int position = obs.vision / 3;  // 0 left, 1 centre, 2 right
+      return position == 0 ? 5 : position == 2 ? 7 : 8;
+    }
+  };
+  std::string kind() const override { return "recording"; }
+  void configure(const LearnConfig&) override {}
+  void checkFits(const StateSpace&) const override {}
+  std::unique_ptr<learning::Controller> controller(const ActingMode&) const override {
+    return std::make_unique<Controller>();
+  }
+  void learn(const Transition& tr) override { learned.push_back(tr); }
+  void endEpisode(const std::vector<Transition>& episode) override { episode_ends.push_back(episode.size()); }
+  void retractLast() override { learned.pop_back(); }
+  void actionValues(const Observation&, double* values) const override {
+    for (int a = 0; a < kNumActions; ++a) values[a] = 0.0;
+  }
+  unsigned actionMask() const override { return (1u << kNumActions) - 1u; }
+  const sonar::KohonenMap& map() const override { return map_; }
+  void save(const std::string&, const std::string&, const std::string&) const override {}
+  std::string describe() const override { return "{\"kind\": \"recording\"}"; }
+
+  std::vector<Transition> learned;
+  std::vector<size_t> episode_ends;
+
+ private:
+  sonar::KohonenMap map_;
+};
+
+bool sameTransitions(const std::vector<Transition>& a, const std::vector<Transition>& b, std::string& why) {
+  if (a.size() != b.size()) {
+    why = std::to_string(a.size()) + " against " + std::to_string(b.size()) + " transitions";
+    return false;
+  }
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Transition& x = a[i];
+    const Transition& y = b[i];
+    if (x.state != y.state || x.action != y.action || x.reward != y.reward || x.next_state != y.next_state ||
+        x.terminal != y.terminal || x.periods != y.periods) {
+      why = "transition " + std::to_string(i) + " differs";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(OnlineAgent, APolicyThatIsNotATableLearnsTheSameThroughRunEpisodeAndThroughTheAgent) {
+  const sonar::KohonenMap map = sonar::loadSomMap(kMap);
+  const int sonar_states = map.nodeCount() + sonar::kNearCodes;
+  learning::TrainSetup s = shortRun(2, 12, 120);
+  // In process: the trainer's loop (runEpisode) on the double.
+  RecordingPolicy in_process(map);
+  const Perception prototype(s.tracker, sonar::SonarQuantizer(map, s.quantizer));
+  EpisodeLog log(s.train.window, s.train.target_success);
+  TrainSummary summary;
+  learn(s, prototype, in_process, log, summary);
+  ASSERT_EQ(log.episodes(), 12);
+  ASSERT_EQ(in_process.episode_ends.size(), 12u);
+  ASSERT_GT(in_process.learned.size(), 12u);
+  long long successes = 0;
+  for (const Transition& tr : in_process.learned) successes += tr.terminal && tr.reward > 0.5;
+  EXPECT_EQ(successes, log.successes()) << "every success is a terminal transition with the reward";
+  // Through the agent, in two arrival orders: the same transitions, in the same order.
+  for (uint64_t order = 1; order <= 2; ++order) {
+    GraphOptions o;
+    o.order_seed = order;
+    o.event_first = order == 1;
+    auto policy = std::make_unique<RecordingPolicy>(map);
+    RecordingPolicy* seen = policy.get();
+    OnlineAgent agent(agentConfig(s), std::move(policy), sonar_states);
+    PlayedGraph g(s, map, o);
+    ASSERT_TRUE(g.run(agent)) << "order " << order;
+    EXPECT_EQ(agent.log().episodes(), 12);
+    std::string why;
+    EXPECT_TRUE(sameTransitions(seen->learned, in_process.learned, why)) << "order " << order << ": " << why;
+    EXPECT_EQ(seen->episode_ends, in_process.episode_ends);
+    for (size_t e = 0; e < log.curve().size(); ++e) {
+      EXPECT_EQ(agent.log().curve()[e].outcome, log.curve()[e].outcome) << "episode " << e;
+      EXPECT_EQ(agent.log().curve()[e].decisions, log.curve()[e].decisions) << "episode " << e;
+    }
+  }
 }
