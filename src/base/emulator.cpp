@@ -84,6 +84,7 @@ uint16_t BaseEmulator::flags() const {
   if (watchdog_stopped_) f |= Status::kWatchdog;
   if (session_) f |= Status::kHostSession;
   if (bumper_) f |= Status::kBumper;
+  if (!motors_enabled_) f |= Status::kMotorsDisabled;
   return f;
 }
 
@@ -195,6 +196,7 @@ void BaseEmulator::applyCommand(const WheelCmd& c, Clock::time_point now) {
   last_cmd_ = now;
   watchdog_stopped_ = false;
   ++stats_.commands;
+  if (!motors_enabled_) return;  // disabled by MOTORS: the wheels stay stopped
   setLevels(sim::WheelLevels{level(c.left_mm_s), level(c.right_mm_s)}, now);
 }
 
@@ -216,6 +218,7 @@ void BaseEmulator::handleFrame(const Frame& f, Clock::time_point now) {
       if (!session_) ++stats_.hellos;
       session_ = true;
       watchdog_stopped_ = false;
+      motors_enabled_ = true;  // a new session starts with the motors enabled (and stopped)
       last_cmd_ = now;
       setLevels(sim::WheelLevels(), now);
       Version v;
@@ -254,6 +257,16 @@ void BaseEmulator::handleFrame(const Frame& f, Clock::time_point now) {
         return sendError(ErrorCode::kBadValue, f);
       }
       applyCommand(c, now);
+      return;
+    }
+    case MsgType::kMotors: {
+      Motors m;
+      if (parse(f, m) != ParseResult::kOk) return sendError(ErrorCode::kBadLength, f);
+      if (!session_) return sendError(ErrorCode::kNotReady, f);
+      if (m.enabled > 1) return sendError(ErrorCode::kBadValue, f);
+      motors_enabled_ = m.enabled == 1;
+      ++stats_.motor_switches;
+      if (!motors_enabled_) setLevels(sim::WheelLevels(), now);
       return;
     }
     default:

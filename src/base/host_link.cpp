@@ -85,20 +85,52 @@ void HostLink::send(const M& m) {
   stats_.bytes_out += out_.size();
 }
 
-void HostLink::sendCommand(Clock::time_point now) {
-  WheelCmd c = watchdog_ ? WheelCmd() : requested_;
+WheelCmd HostLink::effectiveCommand(bool* clamped) const {
+  WheelCmd c = (watchdog_ || !motors_enabled_) ? WheelCmd() : requested_;
   const int max = version_.max_wheel_speed_mm_s;
   if (max > 0 && (std::abs(c.left_mm_s) > max || std::abs(c.right_mm_s) > max)) {
     c.left_mm_s = static_cast<int16_t>(std::clamp<int>(c.left_mm_s, -max, max));
     c.right_mm_s = static_cast<int16_t>(std::clamp<int>(c.right_mm_s, -max, max));
-    ++stats_.clamped;
+    if (clamped) *clamped = true;
   }
+  return c;
+}
+
+void HostLink::sendCommand(Clock::time_point now, bool periodic) {
+  bool clamped = false;
+  const WheelCmd c = effectiveCommand(&clamped);
+  if (clamped) ++stats_.clamped;
   current_ = c;
   send(c);
-  next_cmd_ = now + span(cfg_.cmd_period);
+  // The next re-send is cmd_period after this frame: after a periodic one on the grid it was due on
+  // (a late process() call does not shift the phase), after an out-of-turn one from now.
+  const Clock::duration period = span(cfg_.cmd_period);
+  next_cmd_ = periodic ? next_cmd_ + period : now + period;
+  if (next_cmd_ <= now) next_cmd_ = now + period;  // far behind (the process was stopped): no burst
   if (!port_failed_) {
     ++stats_.commands_out;
     if (cb_.on_command_sent) cb_.on_command_sent(c, Clock::now());
+  }
+}
+
+void HostLink::sendMotors() {
+  Motors m;
+  m.enabled = motors_enabled_ ? 1 : 0;
+  send(m);
+}
+
+void HostLink::setMotorsEnabled(bool enabled, Clock::time_point now) {
+  if (enabled == motors_enabled_) return;
+  motors_enabled_ = enabled;
+  if (state_ != LinkState::kConnected) {
+    if (!enabled) current_ = WheelCmd();
+    return;
+  }
+  if (!enabled) {
+    sendMotors();
+    sendCommand(now);  // stop at once, also for a base that does not know MOTORS
+  } else {
+    sendMotors();      // the wheels move again with the next command that differs from stop
   }
 }
 
@@ -106,14 +138,15 @@ void HostLink::sendHello(Clock::time_point now) {
   Hello h;
   h.watchdog_ms = static_cast<uint16_t>(std::lround(cfg_.base_watchdog * 1000.0));
   send(h);
-  next_hello_ = now + span(cfg_.hello_period);
+  next_hello_ = now + span(cfg_.hello_period);  // HELLO is repeated until answered: no grid
 }
 
 void HostLink::sendHeartbeat(Clock::time_point now) {
   Heartbeat h;
   h.host_time_ms = hostMs(now);
   send(h);
-  next_heartbeat_ = now + span(cfg_.heartbeat_period);
+  next_heartbeat_ += span(cfg_.heartbeat_period);  // on a fixed grid from the handshake
+  if (next_heartbeat_ <= now) next_heartbeat_ = now + span(cfg_.heartbeat_period);
 }
 
 void HostLink::setCommand(const WheelCmd& cmd, Clock::time_point now) {
@@ -122,7 +155,9 @@ void HostLink::setCommand(const WheelCmd& cmd, Clock::time_point now) {
   have_cmd_ = true;
   watchdog_ = false;
   if (state_ == LinkState::kConnected) {
-    sendCommand(now);
+    // A change is written at once; the same command again only feeds the watchdog (the periodic
+    // re-send carries it).
+    if (effectiveCommand() != current_) sendCommand(now);
   } else {
     current_ = WheelCmd();
   }
@@ -209,7 +244,10 @@ void HostLink::handleVersion(const Version& v, uint8_t seq, Clock::time_point no
                                         "." + std::to_string(v.minor));
     // The command in force (stop unless a fresh one is waiting) at once, then the heartbeat.
     if (have_cmd_ && seconds(now - last_cmd_time_) > cfg_.cmd_timeout) watchdog_ = true;
+    base_lacks_motors_ = false;
+    if (!motors_enabled_) sendMotors();  // HELLO enabled them on the base
     sendCommand(now);
+    next_heartbeat_ = now;
     sendHeartbeat(now);
   }
 }
@@ -246,7 +284,12 @@ void HostLink::handleFrame(const Frame& f, Clock::time_point now) {
     }
     case MsgType::kSonar: {
       Sonar m;
-      if (parse(f, m) != ParseResult::kOk || m.count != version_.sonar_count) break;
+      if (parse(f, m) != ParseResult::kOk) break;
+      if (m.count != version_.sonar_count) {
+        // The ring the base announced is what the host publishes; another count is dropped whole.
+        ++stats_.sonar_mismatch;
+        return;
+      }
       if (cb_.on_sonar) cb_.on_sonar(m, now);
       return;
     }
@@ -268,6 +311,9 @@ void HostLink::handleFrame(const Frame& f, Clock::time_point now) {
       Error m;
       if (parse(f, m) != ParseResult::kOk) break;
       ++stats_.base_errors;
+      if (m.code == static_cast<uint8_t>(ErrorCode::kUnknownType) && m.type == static_cast<uint8_t>(MsgType::kMotors)) {
+        base_lacks_motors_ = true;  // a 1.0 base: the stop commands alone hold the wheels
+      }
       if (cb_.on_error) cb_.on_error(m);
       return;
     }
@@ -315,7 +361,7 @@ double HostLink::process(Clock::time_point now) {
       ++stats_.watchdog_stops;
       sendCommand(now);
     }
-    if (now >= next_cmd_) sendCommand(now);
+    if (now >= next_cmd_) sendCommand(now, true);
     if (now >= next_heartbeat_) sendHeartbeat(now);
     next = std::min({next, next_cmd_, next_heartbeat_, last_rx_ + span(cfg_.link_timeout)});
     if (!watchdog_ && have_cmd_) next = std::min(next, wd);

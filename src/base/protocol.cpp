@@ -32,6 +32,7 @@ const char* msgTypeName(uint8_t type) {
     case MsgType::kHello: return "HELLO";
     case MsgType::kHeartbeat: return "HEARTBEAT";
     case MsgType::kWheelCmd: return "WHEEL_CMD";
+    case MsgType::kMotors: return "MOTORS";
     case MsgType::kVersion: return "VERSION";
     case MsgType::kHeartbeatAck: return "HEARTBEAT_ACK";
     case MsgType::kOdometry: return "ODOMETRY";

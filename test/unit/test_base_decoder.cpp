@@ -295,3 +295,35 @@ TEST(BaseDecoder, RandomFaultsLoseOnlyTheDamagedFrames) {
   // begins inside another damaged one is part of it up to that one's end; its tail reads as garbage).
   EXPECT_NEAR(static_cast<double>(run.stats.garbage_bytes), static_cast<double>(garbage), 0.1 * garbage);
 }
+
+// docs/PROTOCOL.md section 5: bytes searched again inside a damaged candidate's extent belong to that
+// candidate (damaged), never to garbage; only bytes outside every candidate are garbage. So a bad CRC
+// adds nothing to rx_garbage_bytes, a frame cut short counts its bytes up to the next frame as
+// damaged, and an oversized header is 3 damaged bytes with what follows searched as usual.
+TEST(BaseDecoder, BytesSearchedAgainInsideADamagedCandidateAreNotGarbage) {
+  std::vector<uint8_t> bad = odomFrame(1);
+  bad[bad.size() - 1] ^= 0x40;
+  std::vector<uint8_t> s = bad;
+  append(s, odomFrame(2));
+  Decoded r = decodeAll(s);
+  EXPECT_EQ(r.stats.bad_crc, 1u);
+  EXPECT_EQ(r.stats.garbage_bytes, 0u);
+  EXPECT_EQ(r.stats.damaged_bytes, bad.size());
+
+  const std::vector<uint8_t> whole = odomFrame(3);
+  s.assign(whole.begin(), whole.begin() + 9);  // cut after 9 bytes, the next frame follows at once
+  append(s, odomFrame(4));
+  r = decodeAll(s);
+  EXPECT_EQ(r.stats.truncated, 1u);
+  EXPECT_EQ(r.stats.garbage_bytes, 0u);
+  EXPECT_EQ(r.stats.damaged_bytes, 9u);
+  EXPECT_EQ(seqs(r), std::vector<uint8_t>({4}));
+
+  s = {0xAA, 0x55, 200, 0x13, 0x7E};  // oversized: its 3 header bytes; then 2 garbage bytes
+  append(s, odomFrame(5));
+  r = decodeAll(s);
+  EXPECT_EQ(r.stats.oversized, 1u);
+  EXPECT_EQ(r.stats.damaged_bytes, 3u);
+  EXPECT_EQ(r.stats.garbage_bytes, 2u);
+  EXPECT_EQ(seqs(r), std::vector<uint8_t>({5}));
+}

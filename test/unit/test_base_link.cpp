@@ -222,6 +222,30 @@ TEST_F(LinkTest, ShutdownSendsStop) {
   EXPECT_FALSE(emu_->watchdogStopped());  // the stop frame, not the watchdog
 }
 
+// MOTORS through the emulated base: disabled, the wheels stop at once and stay stopped whatever is
+// commanded (the base's STATUS says so); enabled, the next command drives.
+TEST_F(LinkTest, DisabledMotorsStayStoppedUntilEnabled) {
+  start();
+  ASSERT_TRUE(runUntil([&] { return connected(); }, 3.0));
+  ASSERT_TRUE(drive(200, 200, {1, 1}));
+  host_->setMotorsEnabled(false, Clock::now());
+  ASSERT_TRUE(runUntil([&] { return motors_ == sim::WheelLevels{0, 0}; }, 0.5));
+  ASSERT_TRUE(runUntil([&] { return !emu_->motorsEnabled(); }, 0.5));
+  ASSERT_TRUE(runUntil([&] { return host_->hasStatus() && (host_->lastStatus().flags & Status::kMotorsDisabled); }, 2.0));
+  const uint64_t commands = emu_->stats().commands;
+  for (int i = 0; i < 10; ++i) {
+    host_->setCommand(wheels(200, -200), Clock::now());
+    runUntil([] { return false; }, 0.03);
+  }
+  EXPECT_GT(emu_->stats().commands, commands);  // the base kept getting (stop) commands
+  EXPECT_EQ(motors_, (sim::WheelLevels{0, 0}));
+  EXPECT_FALSE(emu_->watchdogStopped());
+  host_->setMotorsEnabled(true, Clock::now());
+  ASSERT_TRUE(drive(200, -200, {1, -1}));
+  EXPECT_TRUE(emu_->motorsEnabled());
+  EXPECT_FALSE(host_->baseLacksMotors());
+}
+
 TEST(HostLinkConfig, BadValuesAreRefused) {
   HostLinkConfig c;
   c.baud = 12345;

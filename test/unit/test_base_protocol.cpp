@@ -80,6 +80,7 @@ std::vector<Example> examples() {
       {"ERROR", [](std::vector<uint8_t>& o) {
          Error e; e.code = static_cast<uint8_t>(ErrorCode::kBadValue); e.type = 0x10; e.seq = 9; encode(e, 8, o);
        }},
+      {"MOTORS off", [](std::vector<uint8_t>& o) { Motors m; m.enabled = 0; encode(m, 10, o); }},
   };
 }
 

@@ -6,7 +6,7 @@
  * hardware bringup run and are tested without a robot. ROS-free.
  *
  * It answers HELLO with VERSION, obeys WHEEL_CMD (speeds quantised to the simulator's three wheel
- * levels), stops on its own watchdog, streams ODOMETRY (encoder counts integrated from the
+ * levels) and MOTORS (disabled: the wheels stay stopped), stops on its own watchdog, streams ODOMETRY (encoder counts integrated from the
  * simulated wheel speeds), SONAR (the simulated ring) and STATUS while a session is open, answers
  * HEARTBEAT, and reports refused frames with ERROR. The world's physics runs in real time
  * (physics_dt steps on the wall clock); an episode that ends (target touched, collision, timeout)
@@ -95,6 +95,7 @@ struct EmulatorStats {
   uint64_t commands = 0;                //!< WHEEL_CMD accepted
   uint64_t errors_sent = 0;             //!< ERROR frames
   uint64_t watchdog_stops = 0;
+  uint64_t motor_switches = 0;          //!< MOTORS frames accepted
   uint64_t disconnects = 0;
   uint64_t episodes = 0;
   uint64_t successes = 0;
@@ -153,6 +154,8 @@ class BaseEmulator {
   const sim::WheelLevels& levels() const { return levels_; }
   bool sessionOpen() const { return session_; }
   bool watchdogStopped() const { return watchdog_stopped_; }
+  /** @brief False after MOTORS disabled them (until MOTORS enables them or a HELLO). */
+  bool motorsEnabled() const { return motors_enabled_; }
   uint32_t episode() const { return episode_; }
   /** @brief The STATUS flags now. */
   uint16_t flags() const;
@@ -195,6 +198,7 @@ class BaseEmulator {
   bool session_ = false;
   bool watchdog_stopped_ = false;
   bool bumper_ = false;
+  bool motors_enabled_ = true;
   uint8_t tx_seq_ = 0;
   uint8_t last_error_ = 0;
   uint16_t last_flags_ = 0;

@@ -10,6 +10,13 @@
  * handshake_timeout the port is closed and reopened), kConnected (VERSION accepted), kIncompatible
  * (the base speaks another major version; retried every reconnect_max).
  *
+ * Commands: a command that differs from the one in force is written at once; the one in force is
+ * re-written cmd_period after the last WHEEL_CMD frame, periodic re-sends on a fixed grid (no drift
+ * from late calls). An unchanged command does not cause a frame of its own.
+ *
+ * Motors: setMotorsEnabled(false) holds the command in force at stop whatever setCommand() asks and
+ * tells the base (MOTORS, protocol 1.1; again after every handshake) until setMotorsEnabled(true).
+ *
  * Safety: the command in force becomes stop when no setCommand() came for cmd_timeout (sent at
  * once, not at the next period); when the base is silent for link_timeout the link is lost, a stop
  * is sent and the handshake starts again (the base's own watchdog stops the motors when nothing
@@ -88,6 +95,7 @@ struct LinkStats {
   uint64_t link_losses = 0;     //!< connected -> not connected
   uint64_t watchdog_stops = 0;  //!< times the command watchdog replaced a command by stop
   uint64_t clamped = 0;         //!< commands clamped to the base's max_wheel_speed
+  uint64_t sonar_mismatch = 0;  //!< SONAR frames dropped: their count differs from VERSION's sonar_count
   double rtt = -1.0;            //!< [s] last heartbeat round trip; -1 none yet
 };
 
@@ -121,6 +129,15 @@ class HostLink {
    * the caller may wait for input before calling again (at most 0.1).
    */
   double process(Clock::time_point now);
+  /**
+   * @brief Motors on or off. Off: the command in force is stop at once and stays stop whatever
+   * setCommand() asks (the watchdog keeps counting), and the base is told (MOTORS) now and after each
+   * handshake; on: the next setCommand() drives again.
+   */
+  void setMotorsEnabled(bool enabled, Clock::time_point now);
+  bool motorsEnabled() const { return motors_enabled_; }
+  /** @brief The base refused MOTORS (a protocol 1.0 base): only the host's stop commands hold the wheels. */
+  bool baseLacksMotors() const { return base_lacks_motors_; }
   /** @brief Waits up to @p timeout [s] for input on the port (sleeps when it is closed). */
   void waitInput(double timeout) const;
   /** @brief Sends stop (when the port is open) and closes it. process() opens it again. */
@@ -149,7 +166,11 @@ class HostLink {
   void readInput(Clock::time_point now);
   void handleFrame(const Frame& f, Clock::time_point now);
   void handleVersion(const Version& v, uint8_t seq, Clock::time_point now);
-  void sendCommand(Clock::time_point now);
+  /** @brief Writes the command in force; @p periodic: a re-send due on the cmd_period grid. */
+  void sendCommand(Clock::time_point now, bool periodic = false);
+  /** @brief The command that would be in force now (stop when disabled or by the watchdog), clamped. */
+  WheelCmd effectiveCommand(bool* clamped = nullptr) const;
+  void sendMotors();
   void sendHello(Clock::time_point now);
   void sendHeartbeat(Clock::time_point now);
   template <class M>
@@ -183,6 +204,8 @@ class HostLink {
   bool watchdog_ = true;
   WheelCmd current_;
   WheelCmd requested_;
+  bool motors_enabled_ = true;
+  bool base_lacks_motors_ = false;
 };
 
 }  // namespace base

@@ -30,7 +30,7 @@ constexpr size_t kCrcSize = 2;
 constexpr size_t kMaxPayload = 64;  //!< larger LEN values are "oversized" frames
 constexpr size_t kMaxFrameSize = kHeaderSize + kMaxPayload + kCrcSize;  //!< 71 bytes
 constexpr uint8_t kProtocolMajor = 1;  //!< a different major version is incompatible
-constexpr uint8_t kProtocolMinor = 0;  //!< minor versions only append fields
+constexpr uint8_t kProtocolMinor = 1;  //!< minor versions only add messages and append fields
 constexpr size_t kMaxSonars = (kMaxPayload - 5) / 2;  //!< 29 ranges fit in one SONAR frame
 
 /** @brief CRC-16/CCITT-FALSE of @p n bytes, continuing from @p crc (0xFFFF to start). "123456789" -> 0x29B1. */
@@ -41,6 +41,7 @@ enum class MsgType : uint8_t {
   kHello = 0x01,         //!< host -> base: protocol version, requested watchdog
   kHeartbeat = 0x02,     //!< host -> base: ping with the host's clock
   kWheelCmd = 0x10,      //!< host -> base: wheel speeds
+  kMotors = 0x11,        //!< host -> base: motors enabled or disabled (protocol 1.1)
   kVersion = 0x81,       //!< base -> host: answer to HELLO
   kHeartbeatAck = 0x82,  //!< base -> host: answer to HEARTBEAT
   kOdometry = 0x90,      //!< base -> host: encoder counts and wheel speeds
@@ -133,6 +134,19 @@ struct WheelCmd {
   void read(PayloadReader& r) { left_mm_s = r.i16(); right_mm_s = r.i16(); }
 };
 
+/**
+ * @brief MOTORS (host -> base, protocol 1.1): a person switched the motors off (enabled = 0) or on
+ * again. Disabled, the base stops both wheels at once and applies no WHEEL_CMD until enabled; HELLO
+ * enables them. A 1.0 base answers ERROR UNKNOWN_TYPE (the host's stop commands then hold the wheels).
+ */
+struct Motors {
+  static constexpr MsgType kType = MsgType::kMotors;
+  static constexpr size_t kSize = 1;
+  uint8_t enabled = 1;  //!< 1 enabled, 0 disabled; other values are refused (ERROR BAD_VALUE)
+  void write(PayloadWriter& w) const { w.u8(enabled); }
+  void read(PayloadReader& r) { enabled = r.u8(); }
+};
+
 /** @brief VERSION (base -> host): answer to HELLO; the base's identity and fixed properties. */
 struct Version {
   static constexpr MsgType kType = MsgType::kVersion;
@@ -217,6 +231,7 @@ struct Status {
   static constexpr uint16_t kBatteryLow = 1 << 5;
   static constexpr uint16_t kHostSession = 1 << 6;  //!< a HELLO was accepted; the session is open
   static constexpr uint16_t kBumper = 1 << 7;       //!< the body touches something
+  static constexpr uint16_t kMotorsDisabled = 1 << 8;  //!< MOTORS disabled them: WHEEL_CMD not applied (1.1)
   uint32_t base_time_ms = 0;
   uint16_t flags = 0;
   uint16_t battery_mv = 0;       //!< [mV]
