@@ -1,6 +1,7 @@
 // q_policy: vision + sonar states in, wheel commands out, greedy or learning (see include/yamabico_rl/ros/policy_ros.h).
 #include <ros/ros.h>
 
+#include "yamabico_rl/ros/node_main.h"
 #include "yamabico_rl/ros/policy_ros.h"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,6 @@ int main(int argc, char** argv) {
     return node.failed() ? 1 : 0;
   } catch (const std::exception& e) {
     ROS_FATAL("q_policy: %s", e.what());
-    return 1;
+    return yamabico_rl::kConfigErrorStatus;
   }
 }

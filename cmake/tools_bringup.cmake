@@ -1,0 +1,9 @@
+# The bringups' launcher (scripts/yamabico_launch: roslaunch that ends the launch when a node refuses
+# its configuration, run by ./yamabico sim and ./yamabico robot) and its rostest.
+catkin_install_python(PROGRAMS scripts/yamabico_launch DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING AND TARGET yamabico_sim AND TARGET yamabico_base_node)
+  find_package(rostest REQUIRED)
+  add_rostest(test/ros/config_errors.test DEPENDENCIES yamabico_sim yamabico_explorer target_tracker sonar_quantizer
+              q_policy yamabico_base_node yamabico_base_emulator)
+endif()
