@@ -26,6 +26,8 @@ publish_tf: true          # publish odom -> base_link (this node is the odometry
 odom_frame: odom
 base_frame: base_link
 odom_rate_min: 5.0        # [Hz] odometry slower than this is a warning in /diagnostics
+motors_enabled: true      # motors enabled at start; false: the wheels stay stopped until ~enable_motors
+                          # (std_srvs/Trigger; ~disable_motors stops them again at any time)
 
 # --- the sonar ring, as the simulator describes it (sim.yaml sonar/...) ---
 sonar:

@@ -270,6 +270,7 @@ void BaseEmulatorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("motors left", emu_->levels().left);
   stat.add("motors right", emu_->levels().right);
   stat.add("watchdog stopped", emu_->watchdogStopped());
+  stat.add("motors enabled", emu_->motorsEnabled());
   stat.add("frames out", s.frames_out);
   stat.add("bytes out", s.bytes_out);
   stat.add("overflow bytes", s.overflow_bytes);

@@ -9,6 +9,7 @@
 
 #include "yamabico_rl/SonarArray.h"
 #include "yamabico_rl/common/params.h"
+#include "yamabico_rl/ros/conversions.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/ros_params.h"
 #include "yamabico_rl/ros/yaw.h"
@@ -17,10 +18,10 @@ namespace yamabico_rl {
 namespace {
 
 std::string flagNames(uint16_t f) {
-  static const char* names[] = {"MOTORS_ON", "WATCHDOG", "ESTOP", "SONAR_FAULT",
-                                "MOTOR_FAULT", "BATTERY_LOW", "HOST_SESSION", "BUMPER"};
+  static const char* names[] = {"MOTORS_ON",   "WATCHDOG",    "ESTOP",        "SONAR_FAULT",    "MOTOR_FAULT",
+                                "BATTERY_LOW", "HOST_SESSION", "BUMPER", "MOTORS_DISABLED"};
   std::string s;
-  for (int i = 0; i < 8; ++i) {
+  for (int i = 0; i < 9; ++i) {
     if (f & (1 << i)) s += (s.empty() ? "" : " ") + std::string(names[i]);
   }
   return s.empty() ? "none" : s;
@@ -76,6 +77,14 @@ BaseRos::BaseRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_pr
     }
   };
   link_ = std::make_unique<base::HostLink>(cfg_.link, cb);
+  link_->setMotorsEnabled(cfg_.motors_enabled, base::HostLink::Clock::now());
+  motors_marker_pub_ = nh_.advertise<visualization_msgs::Marker>(names::kMotorsMarker, 1, true);
+  motors_marker_pub_.publish(motorsMarker(cfg_.motors_enabled, cfg_.base_frame, ros::Time::now()));
+  enable_srv_ = nh_priv_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      names::kEnableMotors, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) { return setMotors(true, res); });
+  disable_srv_ = nh_priv_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      names::kDisableMotors, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) { return setMotors(false, res); });
+  if (!cfg_.motors_enabled) ROS_WARN("yamabico_base: motors disabled (~motors_enabled false); ~enable_motors switches them on");
   ROS_INFO("yamabico_base: port %s at %d baud (8N1), command watchdog %.2f s, base watchdog %.2f s", cfg_.link.port.c_str(),
            cfg_.link.baud, cfg_.link.cmd_timeout, cfg_.link.base_watchdog);
   io_thread_ = std::thread(&BaseRos::ioLoop, this);
@@ -224,6 +233,26 @@ void BaseRos::onSonar(const base::Sonar& s) {
   sonar_pub_.publish(arr);
 }
 
+bool BaseRos::setMotors(bool enabled, std_srvs::Trigger::Response& res) {
+  bool lacks;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    link_->setMotorsEnabled(enabled, base::HostLink::Clock::now());
+    lacks = link_->baseLacksMotors();
+  }
+  motors_marker_pub_.publish(motorsMarker(enabled, cfg_.base_frame, ros::Time::now()));
+  res.success = true;
+  res.message = enabled ? "motors enabled: the next wheel command drives"
+                        : std::string("motors disabled: wheels stopped until ~enable_motors") +
+                              (lacks ? " (the base does not know MOTORS: held by stop commands)" : "");
+  if (enabled) {
+    ROS_INFO("yamabico_base: %s", res.message.c_str());
+  } else {
+    ROS_WARN("yamabico_base: %s", res.message.c_str());
+  }
+  return true;
+}
+
 void BaseRos::onBaseError(const base::Error& e) {
   ROS_WARN_THROTTLE(1.0, "yamabico_base: the base refused a %s frame (seq %u): %s", base::msgTypeName(e.type), e.seq,
                     base::errorCodeName(e.code));
@@ -245,6 +274,8 @@ void BaseRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   if (state != base::LinkState::kConnected) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
                  std::string("link ") + base::linkStateName(state) + ": " + link_->lastError());
+  } else if (!link_->motorsEnabled()) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "connected; motors disabled (~enable_motors switches them on)");
   } else if (flags & (base::Status::kEstop | base::Status::kMotorFault | base::Status::kSonarFault |
                       base::Status::kBatteryLow)) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "connected; base reports " + flagNames(flags));
@@ -255,6 +286,8 @@ void BaseRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
                                                                                  : "connected, driving");
   }
   stat.add("link state", base::linkStateName(state));
+  stat.add("motors", link_->motorsEnabled() ? "enabled" : "disabled");
+  stat.add("motors held by stop commands only", link_->baseLacksMotors());
   stat.add("last error", link_->lastError());
   stat.add("port", cfg_.link.port);
   stat.add("baud", cfg_.link.baud);
@@ -276,6 +309,7 @@ void BaseRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("open failures", ls.open_failures);
   stat.add("watchdog stops", ls.watchdog_stops);
   stat.add("clamped commands", ls.clamped);
+  stat.add("sonar count mismatches", ls.sonar_mismatch);
   stat.add("dropped commands", dropped_commands_);
   stat.add("command age [s]", link_->commandAge(now));
   stat.add("watchdog active", link_->watchdogActive());

@@ -140,4 +140,23 @@ visualization_msgs::MarkerArray worldMarkers(const sim::SimConfig& c, const sim:
   return arr;
 }
 
+visualization_msgs::Marker motorsMarker(bool enabled, const std::string& frame, const ros::Time& t) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame;
+  m.header.stamp = t;
+  m.ns = "motors";
+  m.id = 0;
+  m.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  m.action = enabled ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
+  m.text = "MOTORS OFF";
+  m.pose.position.z = 0.6;
+  m.pose.orientation.w = 1.0;
+  m.scale.z = 0.25;
+  m.color.r = 1.0f;
+  m.color.g = 0.1f;
+  m.color.b = 0.1f;
+  m.color.a = 1.0f;
+  return m;
+}
+
 }  // namespace yamabico_rl

@@ -92,6 +92,24 @@ SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv
   cmd_sub_ = nh_.subscribe(names::kWheelCmd, 10, &SimRos::onWheelCommand, this, ros::TransportHints().tcpNoDelay());
   reset_srv_ = nh_priv_.advertiseService(names::kResetRandom, &SimRos::onResetRandom, this);
   set_srv_ = nh_priv_.advertiseService(names::kSetScenario, &SimRos::onSetScenario, this);
+  motors_marker_pub_ = nh_.advertise<visualization_msgs::Marker>(names::kMotorsMarker, 1, true);
+  motors_marker_pub_.publish(motorsMarker(true, names::kBaseFrame, stamp()));
+  enable_srv_ = nh_priv_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      names::kEnableMotors, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) { return setMotors(true, res); });
+  disable_srv_ = nh_priv_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      names::kDisableMotors, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) { return setMotors(false, res); });
+}
+
+bool SimRos::setMotors(bool enabled, std_srvs::Trigger::Response& res) {
+  motors_enabled_ = enabled;
+  if (!enabled) cmd_ = sim::WheelLevels();
+  motors_marker_pub_.publish(motorsMarker(enabled, names::kBaseFrame, stamp()));
+  res.success = true;
+  res.message = enabled ? "motors enabled: the next wheel command drives"
+                        : "motors disabled: every wheel command is applied as stop until ~enable_motors";
+  ROS_INFO("yamabico_sim: %s", res.message.c_str());
+  diagnostics_.force_update();
+  return true;
 }
 
 ros::Time SimRos::stamp() const {
@@ -171,7 +189,7 @@ void SimRos::onWheelCommand(const WheelCommand::ConstPtr& msg) {
   ++commands_;
   last_cmd_wall_ = ros::WallTime::now();
   if (!cfg_.lockstep) {
-    cmd_ = levels;
+    cmd_ = motors_enabled_ ? levels : sim::WheelLevels();
     return;
   }
   if (world_->outcome() != sim::Outcome::None) {
@@ -179,7 +197,7 @@ void SimRos::onWheelCommand(const WheelCommand::ConstPtr& msg) {
     ROS_WARN_THROTTLE(2.0, "yamabico_sim: episode over; call ~reset_random or ~set_scenario");
     return;
   }
-  const sim::StepResult r = world_->step(levels);
+  const sim::StepResult r = world_->step(motors_enabled_ ? levels : sim::WheelLevels());
   publishClock();
   const ros::Time t = stamp();
   if (r.outcome == sim::Outcome::None) {
@@ -337,7 +355,13 @@ bool SimRos::onSetScenario(SetScenario::Request& req, SetScenario::Response& res
 }
 
 void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-  stat.summary(diagnostic_msgs::DiagnosticStatus::OK, cfg_.lockstep ? "lockstep" : "real-time");
+  if (motors_enabled_) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, cfg_.lockstep ? "lockstep" : "real-time");
+  } else {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, std::string(cfg_.lockstep ? "lockstep" : "real-time") +
+                                                              "; motors disabled (~enable_motors switches them on)");
+  }
+  stat.add("motors", motors_enabled_ ? "enabled" : "disabled");
   stat.add("episode", episode_);
   stat.add("successes", successes_);
   stat.add("steps in episode", world_->steps());

@@ -14,7 +14,13 @@
  *        odom -> base_link when publish_tf (the odometry authority)
  *  - out `sonar` (yamabico_rl/SonarArray) and `sonar/range_<i>` (sensor_msgs/Range, frame sonar_<i>),
  *        exactly as the simulator publishes them (no echo: max_range; sensor fault: NaN)
- *  - out `/diagnostics`: link state, port, frames in/out, errors by kind, command age, base status
+ *  - out `/diagnostics`: link state, port, frames in/out, errors by kind, command age, base status,
+ *        motors enabled or disabled
+ *  - out `motors/marker` (visualization_msgs/Marker, latched): "MOTORS OFF" over base_link while disabled
+ *
+ * Services (private): `~disable_motors` (std_srvs/Trigger) stops the wheels at once and keeps them
+ * stopped whatever wheel_cmd / cmd_vel say, and tells the base (MOTORS); `~enable_motors` lets the
+ * next command drive again. `~motors_enabled` false starts with them disabled.
  *
  * Safety: a command watchdog sends stop when no command came for cmd_timeout; the motors stop when
  * the link is lost (the base's own watchdog, asked for in the handshake); on shutdown stop is sent
@@ -27,6 +33,7 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <atomic>
@@ -57,6 +64,7 @@ struct BaseRosConfig {
   double sonar_max_range = 2.5;          //!< [m] published for "no echo"
   double sonar_fov_deg = 30.0;           //!< [deg] cone angle (sensor_msgs/Range field_of_view)
   double odom_rate_min = 5.0;            //!< [Hz] odometry slower than this is a diagnostics warning
+  bool motors_enabled = true;            //!< motors enabled at start (false: ~enable_motors switches them on)
 
   template <class V>
   void visit(V& v) {
@@ -73,6 +81,7 @@ struct BaseRosConfig {
     v("sonar/max_range", sonar_max_range, 0.05, 50.0, "[m] maximum range (no echo)");
     v("sonar/fov_deg", sonar_fov_deg, 0.0, 180.0, "[deg] cone angle");
     v("odom_rate_min", odom_rate_min, 0.0, 1000.0, "[Hz] lowest healthy odometry rate");
+    v("motors_enabled", motors_enabled, 0, 1, "motors enabled at start (false: ~enable_motors switches them on)");
   }
   /** @brief Checks every field and their relations; throws ParamError naming the parameter. */
   void check();
@@ -99,11 +108,13 @@ class BaseRos {
   void onSonar(const base::Sonar& s);
   void onBaseError(const base::Error& e);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  bool setMotors(bool enabled, std_srvs::Trigger::Response& res);
 
   BaseRosConfig cfg_;
   ros::NodeHandle nh_, nh_priv_;
   ros::Subscriber wheel_sub_, twist_sub_;
-  ros::Publisher odom_pub_, sonar_pub_;
+  ros::Publisher odom_pub_, sonar_pub_, motors_marker_pub_;
+  ros::ServiceServer enable_srv_, disable_srv_;
   std::vector<ros::Publisher> range_pubs_;
   tf2_ros::TransformBroadcaster tf_;
   diagnostic_updater::Updater diagnostics_;

@@ -28,6 +28,12 @@ bool scenarioFromRequest(const Scenario& m, const sim::SimConfig& config, sim::S
 /** @brief Pinhole camera info (no distortion) for the simulator's camera. */
 sensor_msgs::CameraInfo cameraInfo(const sim::CameraIntrinsics& k, const std_msgs::Header& header);
 
+/**
+ * @brief The motors' state for rviz (topic motors/marker): disabled, a red "MOTORS OFF" text over
+ * @p frame (the robot's base frame); enabled, a DELETE of that marker.
+ */
+visualization_msgs::Marker motorsMarker(bool enabled, const std::string& frame, const ros::Time& t);
+
 /** @brief Markers of the field (floor, walls), the target and the obstacle, in the map frame. */
 visualization_msgs::MarkerArray worldMarkers(const sim::SimConfig& c, const sim::Scenario& s, const ros::Time& t);
 

@@ -21,10 +21,15 @@ constexpr const char* kScenario = "scenario";               //!< yamabico_rl/Sce
 constexpr const char* kTargetObservation = "target/observation";
 constexpr const char* kSonarState = "sonar/state";
 constexpr const char* kSonarZoneMarkers = "sonar/zone_markers";  //!< visualization_msgs/MarkerArray: the near zone per front sonar
+constexpr const char* kMotorsMarker = "motors/marker";      //!< visualization_msgs/Marker, latched: "MOTORS OFF" over the robot
 
 // Services (private to the simulator node)
 constexpr const char* kResetRandom = "reset_random";        //!< yamabico_rl/ResetRandom
 constexpr const char* kSetScenario = "set_scenario";        //!< yamabico_rl/SetScenario
+
+// Services (private to yamabico_base and yamabico_sim): a person switches the motors off and on
+constexpr const char* kEnableMotors = "enable_motors";      //!< std_srvs/Trigger
+constexpr const char* kDisableMotors = "disable_motors";    //!< std_srvs/Trigger
 
 // Frames
 constexpr const char* kMapFrame = "map";

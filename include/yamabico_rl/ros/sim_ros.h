@@ -14,11 +14,15 @@
  * camera image of one instant with one stamp (taken before rendering), so that the policy pairs
  * them by stamp and the camera stamp -> command latency is that of the graph alone.
  * Also a nodelet (yamabico_rl/YamabicoSimNodelet); images are published by shared pointer.
+ * `~disable_motors` / `~enable_motors` (std_srvs/Trigger) pause the robot as on the real base: while
+ * disabled every wheel command is applied as stop (lockstep still advances one period per command),
+ * shown in /diagnostics and as "MOTORS OFF" on motors/marker.
  */
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <memory>
@@ -87,6 +91,7 @@ class SimRos {
   void publishCamera(const ros::Time& t);
   void publishWorld();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  bool setMotors(bool enabled, std_srvs::Trigger::Response& res);
 
   SimRosConfig cfg_;
   sim::SimConfig sim_cfg_;
@@ -99,7 +104,9 @@ class SimRos {
   ros::Publisher sonar_pub_, odom_pub_, truth_pub_, markers_pub_, episode_pub_, scenario_pub_, clock_pub_;
   std::vector<ros::Publisher> range_pubs_;
   image_transport::CameraPublisher camera_pub_;
-  ros::ServiceServer reset_srv_, set_srv_;
+  ros::ServiceServer reset_srv_, set_srv_, enable_srv_, disable_srv_;
+  ros::Publisher motors_marker_pub_;
+  bool motors_enabled_ = true;
   ros::WallTimer physics_timer_, sensor_timer_, camera_timer_, kick_timer_;
   tf2_ros::TransformBroadcaster tf_;
   diagnostic_updater::Updater diagnostics_;
