@@ -67,6 +67,7 @@ double minGap(const Scenario& s, const SimConfig& c) {
 Scenario scenarioFromYaml(const YAML::Node& node, const std::string& where) {
   if (!node.IsMap()) throw ScenarioError(where + ": expected a map with 'robot', 'target' and 'obstacle'");
   for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) throw ScenarioError(where + ": a key that is not a name (a list or a map as a key)");
     const std::string k = kv.first.as<std::string>();
     if (k != "robot" && k != "target" && k != "obstacle") throw ScenarioError(where + ": unknown key '" + k + "'");
   }
@@ -147,7 +148,12 @@ std::vector<Scenario> loadScenarios(const std::string& path, const SimConfig& co
   std::vector<Scenario> out;
   for (size_t i = 0; i < root.size(); ++i) {
     const std::string where = path + ": scenario " + std::to_string(i);
-    Scenario s = scenarioFromYaml(root[i], where);
+    Scenario s;
+    try {
+      s = scenarioFromYaml(root[i], where);
+    } catch (const YAML::Exception& e) {  // a conversion the checks above did not foresee
+      throw ScenarioError(where + ": " + e.what());
+    }
     const std::string err = validateScenario(s, config);
     if (!err.empty()) throw ScenarioError(where + ": " + err);
     out.push_back(s);

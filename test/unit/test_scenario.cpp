@@ -79,6 +79,9 @@ TEST(Scenario, BadFilesAreRefusedNamingTheScenario) {
       {"- robot: [1, 1, .nan]\n  target: [2, 2]\n", "non-finite"},
       {"robot: [1, 1, 0]\n", "expected a list of scenarios"},
       {"- [1, 2\n", "cannot read scenario file"},
+      // found by fuzz/fuzz_scenarios: a map as a key escaped as YAML::TypedBadConversion
+      {"[{robot: [1.0, 1.5, 0.5], target: [2.5, 0.5], !tslbcae: {\272.2}}]\n", "scenario 0: a key that is not a name"},
+      {"- robot: [1, 1, 0]\n  target: [2, 2]\n  [x]: 1\n", "scenario 0: a key that is not a name"},
   };
   for (const BadCase& c : cases) {
     const std::string path = writeTemp(c.text);
