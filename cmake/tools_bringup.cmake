@@ -1,6 +1,7 @@
 # The bringups' launcher (scripts/yamabico_launch: roslaunch that ends the launch when a node refuses
-# its configuration, run by ./yamabico sim and ./yamabico robot) and its rostest.
-catkin_install_python(PROGRAMS scripts/yamabico_launch DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# its configuration, run by ./yamabico sim and ./yamabico robot), its rostest, and the soak of the
+# whole graph (./yamabico bench soak).
+catkin_install_python(PROGRAMS scripts/yamabico_launch scripts/yamabico_bench_soak DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING AND TARGET yamabico_sim AND TARGET yamabico_base_node)
   find_package(rostest REQUIRED)
