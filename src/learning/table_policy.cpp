@@ -290,6 +290,13 @@ TableFiles loadTable(const std::string& dir, const PolicyExpectation& expect) {
   if (expect.sonar_states > 0 && sonar_states != expect.sonar_states) {
     throw fail("learned with " + std::to_string(sonar_states) + " sonar states, this system has " + std::to_string(expect.sonar_states));
   }
+  // Every value takes at least two bytes (a digit and a separator): a header that declares more than the
+  // file can hold is refused before its table is allocated.
+  const long long declared = static_cast<long long>(vision) * sonar_states * actions;
+  if (declared * 2 > static_cast<long long>(text.size())) {
+    throw fail("truncated: the header declares " + std::to_string(declared) + " values, the file has " +
+               std::to_string(text.size()) + " bytes");
+  }
   TableFiles p;
   p.q = QTable(vision * sonar_states, actions);
   for (int s = 0; s < p.q.states(); ++s) {

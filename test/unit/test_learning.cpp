@@ -324,6 +324,12 @@ TEST(Policy, MismatchedOrCorruptPoliciesAreRefused) {
   refused("non-finite");
   std::ofstream(dir + "/q_table.txt") << "hello\n";
   refused("not a yamabico Q table");
+  // A header that declares far more values than the file holds is refused before anything is allocated
+  // (1000 x 1,000,000 x 9 doubles would be 72 GB).
+  std::ofstream(dir + "/q_table.txt") << "yamabico_q_table 2\nvision_states 1000\nsonar_states 1000000\nactions 9\n"
+                                          "map som_0.map\nconfig none\nvalues\n0 0 0\nend\n";
+  const std::string huge = refusal(dir, {});
+  EXPECT_NE(huge.find("declares 9000000000 values"), std::string::npos) << huge;
   std::ofstream(dir + "/q_table.txt") << text;
   EXPECT_NO_THROW(loadTable(dir, {11, 136}));
   const std::string map_name = text.substr(text.find("map ") + 4, text.find(".map") + 4 - text.find("map ") - 4);
