@@ -8,7 +8,7 @@ target_link_libraries(yamabico_sonar PUBLIC yamabico_common yaml-cpp)
 
 # --- ROS wrapper, node (and nodelet class yamabico_rl::SonarQuantizerNodelet in the same library) ---
 add_library(yamabico_sonar_ros src/ros/quantizer_ros.cpp)
-target_link_libraries(yamabico_sonar_ros PUBLIC yamabico_sonar ${catkin_LIBRARIES})
+target_link_libraries(yamabico_sonar_ros PUBLIC yamabico_sonar yamabico_learning ${catkin_LIBRARIES})
 add_dependencies(yamabico_sonar_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 add_executable(sonar_quantizer src/nodes/sonar_quantizer_node.cpp)
@@ -44,5 +44,6 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_quantizer_ros test/ros/quantizer.test test/ros/test_quantizer.cpp)
   target_link_libraries(test_quantizer_ros yamabico_sonar_ros ${catkin_LIBRARIES})
+  target_compile_definitions(test_quantizer_ros PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_quantizer_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} sonar_quantizer)
 endif()

@@ -42,9 +42,6 @@
   <arg name="scenario" default="" doc="emulate:=true: scenario YAML to cycle through; empty: random"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF) and the emulated world"/>
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
-  <!-- the map the policy names in its q_table.txt ("map som_<hash>.map"), as train.launch finds it
-       (a missing policy stops the launch here, naming the file) -->
-  <arg name="map_used" value="$(eval map if map else ((policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if (with_policy and policy) else default_map))"/>
 
   <param name="/use_sim_time" value="false"/>
   <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
@@ -81,13 +78,15 @@
     </include>
     <node pkg="yamabico_rl" type="sonar_quantizer" name="sonar_quantizer" output="$(arg output)" required="true">
       <rosparam command="load" file="$(find yamabico_rl)/config/quantizer.yaml"/>
-      <param name="map_file" value="$(arg map_used)"/>
+      <!-- map:= if given, else the map the policy names (read by the node), else the default map -->
+      <param name="policy" value="$(eval policy if (with_policy and policy and not map) else '')"/>
+      <param name="map_file" value="$(eval map if map else ('' if (with_policy and policy) else default_map))"/>
     </node>
     <group if="$(arg with_policy)">
       <include file="$(find yamabico_rl)/launch/q_policy.launch">
         <arg name="mode" value="$(arg mode)"/>
         <arg name="policy" value="$(arg policy)"/>
-        <arg name="map" value="$(arg map_used)"/>
+        <arg name="map" value="$(eval map if map else ('' if policy else default_map))"/>
         <arg name="save_dir" value="$(arg save_dir)"/>
         <arg name="seed" value="$(arg seed)"/>
         <arg name="output" value="$(arg output)"/>

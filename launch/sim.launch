@@ -27,8 +27,6 @@
   <arg name="map" default="$(find yamabico_rl)/config/maps/default_12x8.map" doc="the quantizer's map with controller:=explorer"/>
   <arg name="respawn" default="true" doc="restart a node that dies (false: a dying node ends the launch)"/>
   <arg name="with_policy" value="$(eval controller == 'policy')"/>
-  <!-- the map the policy names in its q_table.txt ("map som_<hash>.map"); a missing policy stops here -->
-  <arg name="map_used" value="$(eval (policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if with_policy else map)"/>
 
   <param name="/use_sim_time" value="$(arg lockstep)"/>
   <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
@@ -50,15 +48,16 @@
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="required" value="$(eval not arg('respawn'))"/>
   </include>
+  <!-- the quantizer runs the map the policy was made with (the policy names it), or map:= for the explorer -->
   <include file="$(find yamabico_rl)/launch/quantizer.launch">
-    <arg name="map_file" value="$(arg map_used)"/>
+    <arg name="policy" value="$(eval policy if with_policy else '')"/>
+    <arg name="map_file" value="$(eval '' if with_policy else map)"/>
     <arg name="respawn" value="$(arg respawn)"/>
   </include>
 
   <include if="$(arg with_policy)" file="$(find yamabico_rl)/launch/q_policy.launch">
     <arg name="mode" value="execute"/>
     <arg name="policy" value="$(arg policy)"/>
-    <arg name="map" value="$(arg map_used)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="required" value="$(eval not arg('respawn'))"/>

@@ -18,7 +18,6 @@
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
   <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (execute mode)"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the one the policy names (its som_*.map)"/>
-  <arg name="map_used" value="$(eval map if map else (policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]))"/>
   <arg name="sync_tolerance" default="0.01" doc="[s] q_policy pairs halves this close (the simulator stamps both alike)"/>
   <arg name="on_missing_state" default="stop" doc="q_policy, a period without a fresh state: stop or hold"/>
   <arg name="latency_window" default="1000" doc="commands over which q_policy takes the latency percentiles"/>
@@ -56,7 +55,8 @@
         name="sonar_quantizer" output="$(arg output)"
         args="$(eval ('load yamabico_rl/SonarQuantizerNodelet ' + manager) if nodelets else '')">
     <rosparam command="load" file="$(find yamabico_rl)/config/quantizer.yaml"/>
-    <param name="map_file" value="$(arg map_used)"/>
+    <param name="policy" value="$(eval '' if map else policy)"/>
+    <param name="map_file" value="$(arg map)"/>
   </node>
 
   <!-- q_policy -->

@@ -26,8 +26,6 @@
   <arg name="train_config" default="$(find yamabico_rl)/config/train.yaml" doc="learning parameters"/>
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="required" default="true" doc="end the launch when q_policy is done"/>
-  <!-- the map the start policy names in its q_table.txt ("map som_<hash>.map") -->
-  <arg name="map_used" value="$(eval map if map else ((policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if policy else default_map))"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
@@ -48,13 +46,15 @@
   <!-- (as launch/quantizer.launch does; not included: its header comment is not well-formed XML) -->
   <node pkg="yamabico_rl" type="sonar_quantizer" name="sonar_quantizer" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find yamabico_rl)/config/quantizer.yaml"/>
-    <param name="map_file" value="$(arg map_used)"/>
+    <!-- map:= if given, else the map the start policy names (read by the node), else the default map -->
+    <param name="policy" value="$(eval policy if (policy and not map) else '')"/>
+    <param name="map_file" value="$(eval map if map else ('' if policy else default_map))"/>
   </node>
 
   <include file="$(find yamabico_rl)/launch/q_policy.launch">
     <arg name="mode" value="learn"/>
     <arg name="policy" value="$(arg policy)"/>
-    <arg name="map" value="$(arg map_used)"/>
+    <arg name="map" value="$(eval map if map else ('' if policy else default_map))"/>
     <arg name="save_dir" value="$(arg save_dir)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="max_episodes" value="$(arg max_episodes)"/>

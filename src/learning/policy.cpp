@@ -127,6 +127,27 @@ LoadedPolicy loadPolicy(const std::string& dir, const PolicyExpectation& expect)
   throw PolicyError("no loader for the policy kind '" + kind + "'");
 }
 
+std::string policyMapFile(const std::string& dir) {
+  const std::string kind = policyKindOf(dir);
+  if (kind.empty()) throw PolicyError("no policy at '" + dir + "'; train one with ./yamabico train --out " + dir);
+  std::string commit_file;
+  for (const PolicyKind& k : kinds()) {
+    if (k.name == kind) commit_file = k.commit_file;
+  }
+  std::string text;
+  if (!readWholeFile(dir + "/" + commit_file, text)) throw PolicyError("cannot read " + dir + "/" + commit_file);
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 0; n < 32 && std::getline(in, line); ++n) {
+    if (line.rfind("map ", 0) != 0) continue;
+    const size_t end = line.find_first_of(" \t\r", 4);
+    const std::string name = line.substr(4, end == std::string::npos ? std::string::npos : end - 4);
+    if (name.empty() || name.find('/') != std::string::npos) break;
+    return dir + "/" + name;
+  }
+  throw PolicyError(dir + "/" + commit_file + ": no 'map FILE' line in its header");
+}
+
 void removeStaleTemporaries(const std::string& dir) {
   for (const std::string& name : listDir(dir)) {
     if (isPolicyTemporary(name)) std::remove((dir + "/" + name).c_str());

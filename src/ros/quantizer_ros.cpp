@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
@@ -47,6 +48,13 @@ std::string howToMakeAMap(const std::string& path) {
 QuantizerRos::QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
     : nh_(nh), nh_priv_(nh_priv), updater_(nh, nh_priv) {
   ros_params::load(nh_priv_, cfg_);
+  if (!cfg_.policy.empty()) {
+    if (!cfg_.map_file.empty()) {
+      throw ParamError("parameters '" + nh_priv_.resolveName("policy") + "' and '" + nh_priv_.resolveName("map_file") +
+                       "' are both set: give the policy (its map is run) or a map file, not both");
+    }
+    cfg_.map_file = learning::policyMapFile(cfg_.policy);
+  }
   if (cfg_.map_file.empty())
     throw ParamError("parameter '" + nh_priv_.resolveName("map_file") + "' is not set: it names the Kohonen map; " +
                      howToMakeAMap(""));

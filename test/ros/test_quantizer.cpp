@@ -239,6 +239,15 @@ TEST(QuantizerRosStartup, RefusesMissingCorruptOrMismatchedMaps) {
 
   err = start("q_good", {{"map_file", good_map}});
   EXPECT_EQ(err, "");
+
+  // A policy directory instead of a map file: the node runs the map the policy names.
+  const std::string policy = std::string(YAMABICO_SOURCE_DIR) + "/config/policies/default";
+  err = start("q_policy_map", {{"policy", policy}});
+  EXPECT_EQ(err, "");
+  err = start("q_both", {{"policy", policy}, {"map_file", good_map}});
+  EXPECT_NE(err.find("not both"), std::string::npos) << err;
+  err = start("q_no_policy", {{"policy", "/nonexistent/policy"}});
+  EXPECT_NE(err.find("no policy at '/nonexistent/policy'"), std::string::npos) << err;
 }
 
 int main(int argc, char** argv) {

@@ -126,6 +126,12 @@ std::string policyKindOf(const std::string& dir);
 /** @brief Loads and checks the policy in @p dir, of whichever kind it names; throws PolicyError. */
 LoadedPolicy loadPolicy(const std::string& dir, const PolicyExpectation& expect = {});
 
+/**
+ * @brief The path of the map file the policy in @p dir names (every kind's commit file has a line
+ * "map som_<hash>.map"), without loading the policy: what a sonar quantizer must run. Throws PolicyError.
+ */
+std::string policyMapFile(const std::string& dir);
+
 // --- the policy directory layer every kind shares --------------------------------------------------------
 
 constexpr const char* kConfigFile = "config.yaml";

@@ -8,9 +8,10 @@
  * the header of the array it came from, one state per array. Health on /diagnostics: input rate,
  * share of near-zone states, invalid and clamped readings, dropped arrays.
  *
- * Private parameters: map_file (required), expected_nodes, near_threshold, first_sonar,
- * min_rate, max_rate (config/quantizer.yaml documents each). A missing or bad map stops the node at
- * start-up with a message saying how to make one.
+ * Private parameters: policy or map_file (one of them), expected_nodes, near_threshold, first_sonar,
+ * min_rate, max_rate (config/quantizer.yaml documents each). With `policy` the node runs the map that policy
+ * directory names (learning::policyMapFile), the one the policy was made with. A missing or bad map stops
+ * the node at start-up with a message saying how to make one.
  */
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
@@ -28,7 +29,8 @@ namespace yamabico_rl {
 
 /** @brief Parameters of the node (the zone split's own are sonar::QuantizerConfig). */
 struct QuantizerRosConfig {
-  std::string map_file;        //!< Kohonen map file (yamabico_som train); required
+  std::string policy;          //!< policy directory whose map to run (its commit file names it); or map_file
+  std::string map_file;        //!< Kohonen map file (yamabico_som train), when no policy is given
   int expected_nodes = 0;      //!< refuse a map with another node count (96 for the paper's 2464 states); 0 = any
   double min_rate = 1.0;       //!< [Hz] input rate below this is a diagnostics warning
   double max_rate = 1000.0;    //!< [Hz] input rate above this is a diagnostics warning
@@ -36,7 +38,8 @@ struct QuantizerRosConfig {
 
   template <class V>
   void visit(V& v) {
-    v("map_file", map_file, 0, 0, "Kohonen map file (make one with ./yamabico som train)");
+    v("policy", policy, 0, 0, "policy directory whose map to run (instead of map_file)");
+    v("map_file", map_file, 0, 0, "Kohonen map file (make one with ./yamabico som train), without a policy");
     v("expected_nodes", expected_nodes, 0, 1000000, "required node count of the map, 0 = any");
     v("min_rate", min_rate, 0.0, 1e6, "[Hz] lowest healthy input rate");
     v("max_rate", max_rate, 0.0, 1e6, "[Hz] highest healthy input rate");
