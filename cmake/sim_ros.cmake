@@ -10,11 +10,13 @@ add_dependencies(yamabico_sim_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_E
 add_executable(yamabico_sim src/nodes/yamabico_sim_node.cpp)
 target_link_libraries(yamabico_sim yamabico_sim_ros)
 
+add_library(yamabico_explorer_ros src/ros/explorer_ros.cpp)
+target_link_libraries(yamabico_explorer_ros yamabico_sim_core yamabico_sonar ${catkin_LIBRARIES})
+add_dependencies(yamabico_explorer_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 add_executable(yamabico_explorer src/nodes/explorer_node.cpp)
-target_link_libraries(yamabico_explorer yamabico_sim_core ${catkin_LIBRARIES})
-add_dependencies(yamabico_explorer ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(yamabico_explorer yamabico_explorer_ros)
 
-install(TARGETS yamabico_ros_common yamabico_sim_ros
+install(TARGETS yamabico_ros_common yamabico_sim_ros yamabico_explorer_ros
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 yamabico_install_programs(yamabico_sim yamabico_explorer)

@@ -68,6 +68,7 @@
     <rosparam command="load" file="$(find yamabico_rl)/config/explorer.yaml"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="sim_config" value="$(arg sim_config)"/>
     <param name="record_csv" value="$(arg record_csv)"/>
   </node>
 

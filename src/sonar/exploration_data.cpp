@@ -1,7 +1,14 @@
 #include "yamabico_rl/sonar/exploration_data.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -113,9 +120,15 @@ SampleMatrix readSonarCsv(const std::string& path, bool* cut_short) {
   return m;
 }
 
+std::string sonarCsvHeader(int columns) {
+  std::string header;
+  for (int i = 0; i < columns; ++i) header += (i ? ",d" : "d") + std::to_string(i);
+  return header;
+}
+
 void writeSonarCsv(const std::string& path, const SampleMatrix& ranges) {
   if (ranges.cols() != kFrontSonars) throw DataError("data '" + path + "': expected 7 columns to write");
-  std::string out = "d0,d1,d2,d3,d4,d5,d6\n";
+  std::string out = sonarCsvHeader(kFrontSonars) + "\n";
   out.reserve(static_cast<std::size_t>(ranges.rows()) * 7 * 8 + out.size());
   for (Eigen::Index r = 0; r < ranges.rows(); ++r) {
     for (int c = 0; c < kFrontSonars; ++c) {
@@ -153,6 +166,105 @@ FarZoneSamples selectFarZone(const SampleMatrix& ranges, double near_threshold, 
     for (int c = 0; c < kFrontSonars; ++c) out.normalised(static_cast<Eigen::Index>(i), c) = kept[i].used[c] / max_range;
   return out;
 }
+
+namespace {
+std::string errorText(int err) { return err ? std::strerror(err) : "unknown error"; }
+}  // namespace
+
+ExplorationRecorder::ExplorationRecorder(const std::string& path, int columns, Open mode, int digits)
+    : path_(path), columns_(columns), digits_(digits) {
+  if (columns < 1) throw DataError("recording '" + path + "': at least one column");
+  const std::string header = sonarCsvHeader(columns);
+  std::string text;  // an existing recording's bytes (some MB at most)
+  struct stat st {};
+  if (mode == Open::kContinue && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {  // (not /dev/full)
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream os;
+    if (st.st_size > 0) os << in.rdbuf();
+    text = os.str();
+    if (text.size() != static_cast<std::size_t>(st.st_size)) {
+      throw DataError("recording '" + path + "' exists but cannot be read (" + std::to_string(text.size()) + " of " +
+                      std::to_string(st.st_size) + " bytes): it is not emptied; name another file");
+    }
+  }
+  if (!text.empty()) {
+    const std::size_t last_nl = text.rfind('\n');
+    const std::uint64_t last_row_end = last_nl == std::string::npos ? 0 : last_nl + 1;
+    const auto newlines = static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'));
+    std::string first_line = text.substr(0, std::min<std::size_t>(text.find('\n'), 4096));
+    if (!first_line.empty() && first_line.back() == '\r') first_line.pop_back();
+    if (newlines == 0 || first_line != header) {
+      throw DataError("recording '" + path + "' exists and is not a recording of " + std::to_string(columns) +
+                      " sonars (its first line is '" + first_line.substr(0, 80) + "', expected '" + header +
+                      "'): name another file or move this one away");
+    }
+    if (last_row_end < text.size()) {
+      if (::truncate(path.c_str(), static_cast<off_t>(last_row_end)) != 0) {
+        throw DataError("cannot cut the incomplete last row of '" + path + "': " + errorText(errno));
+      }
+      trimmed_ = text.size() - last_row_end;
+    }
+    committed_ = last_row_end;
+    rows_before_ = newlines - 1;
+    errno = 0;
+    out_.open(path, std::ios::app | std::ios::binary);
+    if (!out_) throw DataError("cannot write '" + path + "': " + errorText(errno));
+    return;
+  }
+  errno = 0;
+  out_.open(path, std::ios::trunc | std::ios::binary);
+  if (!out_) throw DataError("cannot write '" + path + "': " + errorText(errno));
+  const std::string first = header + "\n";
+  errno = 0;
+  out_.write(first.data(), static_cast<std::streamsize>(first.size()));
+  out_.flush();
+  const int err = errno;
+  if (!out_) {
+    out_.close();
+    if (::truncate(path.c_str(), 0) != 0) { /* a device such as /dev/full: nothing to cut */ }
+    throw DataError("cannot write '" + path + "': " + errorText(err));
+  }
+  committed_ = first.size();
+}
+
+void ExplorationRecorder::writeRow(const std::string& row) {
+  errno = 0;
+  out_.write(row.data(), static_cast<std::streamsize>(row.size()));
+  out_.flush();
+  const int err = errno;
+  if (out_) {
+    committed_ += row.size();
+    return;
+  }
+  out_.close();  // (it may write the buffered part of the row again: the truncate below removes it)
+  const bool cut = ::truncate(path_.c_str(), static_cast<off_t>(committed_)) == 0;
+  throw DataError("writing '" + path_ + "' failed (" + errorText(err) + ") after " +
+                  std::to_string(rows_before_ + rows_) + " rows; " +
+                  (cut ? "the file holds those rows" : "the file may end in an incomplete row"));
+}
+
+template <class T>
+void ExplorationRecorder::appendRow(const T* values) {
+  if (!out_.is_open()) throw DataError("recording '" + path_ + "' is closed after a failed write");
+  std::string row;
+  char buf[48];
+  for (int i = 0; i < columns_; ++i) {
+    if (i) row += ',';
+    if (digits_ > 0) {
+      const int n = std::snprintf(buf, sizeof(buf), "%.*g", digits_, static_cast<double>(values[i]));
+      row.append(buf, static_cast<std::size_t>(std::max(0, n)));
+    } else {
+      const auto res = std::to_chars(buf, buf + sizeof(buf), values[i]);
+      row.append(buf, res.ptr);
+    }
+  }
+  row += '\n';
+  writeRow(row);
+  ++rows_;
+}
+
+void ExplorationRecorder::append(const double* values) { appendRow(values); }
+void ExplorationRecorder::append(const float* values) { appendRow(values); }
 
 }  // namespace sonar
 }  // namespace yamabico_rl

@@ -1,14 +1,12 @@
 // yamabico_explore: drives the simulated robot with random wheel commands (the exploration node's
 // sim::RandomExplorer) as fast as the core runs, and writes the 7 front sonar ranges of every step.
 #include <chrono>
-#include <iomanip>
-#include <sstream>
 
 #include "cli.h"
-#include "yamabico_rl/common/atomic_file.h"
 #include "yamabico_rl/sim/explorer.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/sim/world.h"
+#include "yamabico_rl/sonar/exploration_data.h"
 #include "yamabico_rl/sonar/sonar_state.h"
 
 using namespace yamabico_rl;
@@ -38,17 +36,14 @@ int main(int argc, char** argv) {
     sim::ExplorerConfig ec;
     sim::RandomExplorer explorer(ec, static_cast<uint64_t>(seed) ^ 0x9e3779b97f4a7c15ULL);
     world.reset(scenarios.next());
-    std::ostringstream csv;
-    csv << std::setprecision(5);
-    for (int i = 0; i < front; ++i) csv << (i ? "," : "") << "d" << i;
-    csv << "\n";
+    // Row by row, each flushed (5 significant digits): a killed run leaves a file of whole rows.
+    sonar::ExplorationRecorder csv(args.str("out"), front, sonar::ExplorationRecorder::Open::kNew, 5);
     std::vector<double> ranges;
     long long episodes = 1, near = 0;
     for (long long s = 0; s < steps; ++s) {
       const sim::StepResult r = world.step(explorer.next());
       world.sonarRanges(ranges);
-      for (int i = 0; i < front; ++i) csv << (i ? "," : "") << ranges[i];
-      csv << "\n";
+      csv.append(ranges.data());
       // The quantizer's own zone rule (config/quantizer.yaml's D_T; a reading at D_T is near).
       if (front >= sonar::kFrontSonars) {
         near += sonar::applyReadingRules(ranges.data() + quantizer.first_sonar, quantizer.near_threshold,
@@ -61,7 +56,6 @@ int main(int argc, char** argv) {
       }
       if ((s + 1) % 100000 == 0) std::cerr << "explore: " << (s + 1) << " / " << steps << " steps\n";
     }
-    writeFileAtomically(args.str("out"), csv.str());
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json j{{"steps", steps}, {"episodes", episodes}, {"near_zone_share", double(near) / double(steps)},
                      {"seconds", secs}, {"out", args.str("out")}};

@@ -27,6 +27,7 @@ from roslib.packages import find_node
 from yamabico_rl.msg import SonarArray, WheelCommand
 
 PKG = "yamabico_rl"
+CONFIG_ERROR = 78  # node_main.h kConfigErrorStatus: a file or parameter refused at start-up ends the launch
 
 
 def ranges_of(i):
@@ -228,14 +229,14 @@ class ExplorerNode(unittest.TestCase):
         with open(path, "w") as f:
             f.write(text)
         status, out = self.finish(self.start("explorer_other", path), interrupt=False)
-        self.assertEqual(status, 1, out)
+        self.assertEqual(status, CONFIG_ERROR, out)
         self.assertIn("exists and is not a recording of 7 sonars (its first line is 'time,x,y'", out)
         with open(path) as f:
             self.assertEqual(f.read(), text)
 
     def test_a_recording_it_cannot_start_stops_it_at_once(self):
         status, out = self.finish(self.start("explorer_devfull", "/dev/full"), interrupt=False)
-        self.assertEqual(status, 1, out)
+        self.assertEqual(status, CONFIG_ERROR, out)
         self.assertIn("cannot write '/dev/full': No space left on device", out)
 
 if __name__ == "__main__":

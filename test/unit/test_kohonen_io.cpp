@@ -271,6 +271,49 @@ TEST(ExplorationCsv, ReadsTheExploreFormatByColumnName) {
   }
 }
 
+TEST(ExplorationRecorder, WritesWholeRowsContinuesItsOwnRecordingAndRefusesOthers) {
+  TempDir dir;
+  const std::string path = dir.file("rec.csv");
+  using Open = ExplorationRecorder::Open;
+  const double a[7] = {0.5, 1.25, 2.5, 0.1, 0.2, 0.3, 0.4};
+  const float b[7] = {0.125f, 0.25f, 0.375f, 0.5f, 0.625f, 0.75f, 0.875f};
+  {
+    ExplorationRecorder r(path, 7, Open::kContinue);
+    r.append(a);
+    r.append(b);
+    EXPECT_EQ(r.rows(), 2u);
+    EXPECT_EQ(r.rowsBefore(), 0u);
+  }
+  EXPECT_EQ(readAll(path), "d0,d1,d2,d3,d4,d5,d6\n0.5,1.25,2.5,0.1,0.2,0.3,0.4\n0.125,0.25,0.375,0.5,0.625,0.75,0.875\n");
+  // A writer killed mid-row: the incomplete row is removed and the recording continued after its 2 rows.
+  writeRaw(path, readAll(path) + "0.7,0.8");
+  {
+    ExplorationRecorder r(path, 7, Open::kContinue);
+    EXPECT_EQ(r.rowsBefore(), 2u);
+    EXPECT_EQ(r.trimmedBytes(), 7u);
+    r.append(a);
+  }
+  EXPECT_EQ(readSonarCsv(path).rows(), 3);
+  // Another file is refused and left as it is; kNew starts afresh, here with 3 significant digits.
+  const std::string other = dir.file("other.csv");
+  writeRaw(other, "time,x,y\n0,1,2\n");
+  EXPECT_THROW(ExplorationRecorder(other, 7, Open::kContinue), DataError);
+  EXPECT_EQ(readAll(other), "time,x,y\n0,1,2\n");
+  {
+    ExplorationRecorder r(path, 2, Open::kNew, 3);
+    const double c[2] = {1.23456, 2.0};
+    r.append(c);
+  }
+  EXPECT_EQ(readAll(path), "d0,d1\n1.23,2\n");
+  // A file that cannot be written: refused at once, naming it.
+  try {
+    ExplorationRecorder r("/dev/full", 7, Open::kContinue);
+    ADD_FAILURE() << "/dev/full accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write '/dev/full'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ExplorationCsv, RefusesMalformedFilesWithTheLine) {
   TempDir dir;
   const std::string path = dir.file("bad.csv");
