@@ -19,3 +19,10 @@ foreach(t learning trainer online_agent)
     target_compile_definitions(test_${t} PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+
+# The code's defaults are the shipped config files' values (every config struct, the nodes' too; no master).
+if(CATKIN_ENABLE_TESTING)
+  yamabico_add_gtest(test_config_defaults test/unit/test_config_defaults.cpp yamabico_learning yamabico_base ${catkin_LIBRARIES})
+  target_compile_definitions(test_config_defaults PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_config_defaults ${${PROJECT_NAME}_EXPORTED_TARGETS})
+endif()

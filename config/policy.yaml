@@ -18,7 +18,8 @@ min_rate: 1.0              # [Hz] a state rate below this is a diagnostics warni
 max_rate: 10000.0          # [Hz] a state rate above this is a diagnostics warning
 marker_height: 0.8         # [m] height of the rviz text above base_link
 # Real time only (sync_tolerance > 0); lockstep has no deadline: the simulator waits for the command.
-control_period: 0.2        # [s] the decision period; a period without a fresh paired state is a missed deadline
+control_period: 0.0        # [s] the decision period; a period without a fresh paired state is a missed deadline;
+                           #     0: the policy's own (the control_period of the sim.yaml it was trained under)
 on_missing_state: stop     # a missed period: stop (send 0/0) or hold (re-send the last command)
 max_hold_periods: 5        # hold: stop anyway after this many missed periods in a row (0: hold forever)
 latency_window: 1000       # commands over which the camera-stamp -> command latency p50/p99 are taken (/diagnostics)

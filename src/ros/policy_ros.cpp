@@ -176,7 +176,9 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
     updater_.force_update();
   });
   latency_.size = obs_latency_.size = static_cast<size_t>(cfg_.latency_window);
-  if (cfg_.sync_tolerance > 0.0 && cfg_.control_period > 0.0) {
+  // The decision period is the one the policy was trained with (its sim.yaml), unless given.
+  if (cfg_.control_period <= 0.0) cfg_.control_period = setup_.sim.control_period;
+  if (cfg_.sync_tolerance > 0.0) {
     deadline_timer_ = nh_.createWallTimer(ros::WallDuration(cfg_.control_period), &PolicyRos::onDeadlineTimer, this);
     ROS_INFO("q_policy: a fresh state is due every %.3f s; without one: %s", cfg_.control_period,
              cfg_.on_missing_state.c_str());

@@ -61,10 +61,13 @@ struct HandMade {
   }
 };
 
+/** The hand-made policy, saved with a config.yaml that allows the paper's 9 actions (reverse_actions: true). */
 std::string writeHandMade(const std::string& name) {
   const std::string dir = tempDir(name);
   const HandMade h;
-  learning::saveTable(dir, h.q, sonar::loadSomMap(mapFile()), 11, "", "");
+  learning::TrainSetup setup;
+  setup.train.learn.reverse_actions = true;
+  learning::saveTable(dir, h.q, sonar::loadSomMap(mapFile()), 11, learning::trainSetupToYaml(setup), "");
   return dir;
 }
 
@@ -206,7 +209,7 @@ TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
     EXPECT_EQ(st.action_name, learning::actionName(a));
     EXPECT_EQ(st.mode, "execute");
     for (int b = 0; b < 9; ++b) EXPECT_EQ(st.q[b], h.q.q(st.state, b));
-    for (int b = 0; b < 9; ++b) EXPECT_TRUE(st.allowed[b]);  // no config.yaml: the paper's 9 actions
+    for (int b = 0; b < 9; ++b) EXPECT_TRUE(st.allowed[b]);  // its config.yaml: the paper's 9 actions
     EXPECT_EQ(st.temperature, 0.0);
   }
   ASSERT_TRUE(waitFor([&] { return !markers.empty(); }, 5));
@@ -229,13 +232,12 @@ TEST(PolicyNode, ExecuteModeSendsTheGreedyActionWithTheStatesStamp) {
 }
 
 TEST(PolicyNode, APolicyWithoutReversingActionsNeverSendsOne) {
-  // The hand-made table, saved with a config.yaml of reverse_actions: false: in right_large + near code
-  // 54 its best value is Bw/Bw's, which the node must not send; the status marks the three as masked.
+  // The hand-made table saved without a config.yaml runs the package's defaults (config/train.yaml:
+  // reverse_actions false): in right_large + near code 54 its best value is Bw/Bw's, which the node must
+  // not send; the status marks the three as masked.
   const std::string dir = tempDir("masked");
-  learning::TrainSetup setup;
-  setup.train.learn.reverse_actions = false;
   const HandMade h;
-  learning::saveTable(dir, h.q, sonar::loadSomMap(mapFile()), 11, learning::trainSetupToYaml(setup), "");
+  learning::saveTable(dir, h.q, sonar::loadSomMap(mapFile()), 11, "", "");
   Spawned node({"rosrun", "yamabico_rl", "q_policy", "__name:=q_policy", "__ns:=masked", "_policy:=" + dir,
                 "_mode:=execute", "_seed:=1"});
   ros::NodeHandle nh("masked");

@@ -375,6 +375,7 @@ TEST(OnlineAgent, ExecuteModeIsGreedyAndCarriesStamps) {
   OnlineAgentConfig c;
   c.learn = false;
   c.learning.repeat_until_change = false;
+  c.learning.reverse_actions = true;  // the hand-set greedy actions include backward moves
   OnlineAgent agent(c, table(q), sonar_states);
   auto one = [](const std::vector<AgentStep>& v) {
     EXPECT_EQ(v.size(), 1u);
@@ -431,6 +432,7 @@ TEST(OnlineAgent, EpisodeBoundaryInEveryOrder) {
   q.set(sp.index(10, 11), 2, 0.5);
   OnlineAgentConfig c;
   c.learn = false;
+  c.learning.reverse_actions = true;  // the hand-set greedy actions include backward moves
   c.vision.default_lost_side = "left";
   // Every order that keeps each topic's own order (1 before 3, 2 before 4) and brings the event
   // before the terminal pair is complete (before the later of 1 and 2).
@@ -553,6 +555,7 @@ TEST(OnlineAgent, TimeoutTerminalStopsTheBootstrapOfATimeout) {
     c.learning.gamma = 0.9;
     c.learning.discount_per_period = false;
     c.learning.repeat_until_change = false;
+    c.learning.lambda = 0.0;  // one-step: the timeout's update bootstraps (or not) on the state it stopped in
     c.learning.timeout_terminal = terminal;
     learning::QTable q(11 * sonar_states, 9);
     q.set(sp.index(5, 10), 8, 1.0);  // the state the timeout stops in has a value
@@ -593,6 +596,7 @@ TEST(OnlineAgent, LearnModeStopsAtMaxEpisodesAndUpdatesOnTheTerminalState) {
   c.learn = true;
   c.max_episodes = 1;
   c.learning.alpha = 0.5;
+  c.learning.lambda = 0.0;  // the paper's one-step rule: the update happens on the terminal state
   c.learning.repeat_until_change = true;
   OnlineAgent agent(c, table(learning::QTable(11 * sonar_states, 9)), sonar_states);
   agent.addVision(vis(1.0, 4));

@@ -121,6 +121,7 @@ TEST(Trainer, OptionsLeaveTheOnlinePathDeterministic) {
 TEST(QLearner, OnlineUpdateCountsAndSampleAverageRate) {
   QTable q(3, 9);
   LearnConfig c;
+  c.lambda = 0.0;  // one-step updates, online
   c.alpha = 0.5;
   c.alpha_min = 0.1;
   c.gamma = 0.5;
@@ -145,6 +146,7 @@ TEST(QLearner, ReplayPropagatesTheRewardBackwardsOnHandComputedValues) {
   // An episode s0 -(a1)-> s1 -(a4)-> s2 -(a8)-> target: online, only the last update sees the reward.
   const std::vector<Transition> ep = {{0, 1, 0.0, 1, false, 1}, {1, 4, 0.0, 2, false, 1}, {2, 8, 1.0, 2, true, 1}};
   LearnConfig c;
+  c.lambda = 0.0;  // one-step updates, online, then the replay passes
   c.alpha = 0.5;
   c.gamma = 0.9;
   c.discount_per_period = true;
@@ -210,6 +212,7 @@ TEST(QLearner, LambdaReturnsOnHandComputedValues) {
 
 TEST(LearnConfig, WithoutReverseActionsTheThreeBackwardMovesAreMasked) {
   LearnConfig c;
+  c.reverse_actions = true;
   EXPECT_EQ(c.actionMask(), 0x1FFu);  // the paper: all 9
   c.reverse_actions = false;
   const unsigned m = c.actionMask();
@@ -222,6 +225,7 @@ TEST(LearnConfig, WithoutReverseActionsTheThreeBackwardMovesAreMasked) {
 
 TEST(LearnConfig, TimeoutTerminalDecidesWhetherATimeoutBootstraps) {
   LearnConfig c;
+  c.timeout_terminal = false;
   EXPECT_TRUE(c.terminalOutcome(sim::Outcome::Success));
   EXPECT_TRUE(c.terminalOutcome(sim::Outcome::Collision));
   EXPECT_FALSE(c.terminalOutcome(sim::Outcome::Timeout));
@@ -279,6 +283,7 @@ TEST(QController, VisitsScheduleGivesEachStateItsOwnTemperature) {
 TEST(Decision, RepeatScopeDecidesWhatEndsARepeatedAction) {
   const StateSpace sp(11, 8 + 128);  // sonar states 0..7 far, 8..135 near
   LearnConfig c;
+  c.repeat_scope = "state";
   c.max_repeat = 5;
   EXPECT_TRUE(decisionHolds(c, sp, sp.index(3, 2), sp.index(3, 2), 1));
   EXPECT_FALSE(decisionHolds(c, sp, sp.index(3, 2), sp.index(3, 2), 5));  // max_repeat

@@ -7,8 +7,8 @@
  * p(a) = exp((Q(s,a) - max_b Q(s,b)) / T) / sum_c exp((Q(s,c) - max_b Q(s,b)) / T). Subtracting the
  * maximum keeps every exponent <= 0, so no overflow at any temperature; T -> 0 tends to greedy.
  *
- * Schedule "episodes" (the default): T(e) = max(t_min, t_start * t_decay^e) after e episodes, the same
- * in every state. Schedule "visits": each state has its own temperature, T(n) = max(t_min,
+ * Schedule "episodes": T(e) = max(t_min, t_start * t_decay^e) after e episodes, the same in every state.
+ * Schedule "visits" (the default): each state has its own temperature, T(n) = max(t_min,
  * t_start * t_decay^n) after n decisions were taken in that state (a GLIE schedule: a state is explored
  * while it is new and becomes greedy as it is learned, whatever the curriculum level or the episode
  * count); the learner keeps the per-state decision counts (QController::setVisits).
@@ -23,12 +23,12 @@ namespace yamabico_rl {
 namespace learning {
 
 struct BoltzmannConfig {
-  double t_start = 0.5;        //!< temperature at episode 0
-  double t_decay = 0.999;      //!< multiplied in after each episode
+  double t_start = 0.1;        //!< temperature of a new state (visits) or at episode 0 (episodes)
+  double t_decay = 0.99;       //!< multiplied in per decision taken in the state (visits) or per episode (episodes)
   double t_min = 0.005;        //!< lower bound of the schedule
   bool spread_scaled = false;  //!< scale T by the spread of the state's Q values
   double t_floor = 1e-4;       //!< added to the scaled temperature (spread_scaled only)
-  std::string schedule = "episodes";  //!< "episodes" (per episode, all states) or "visits" (per state)
+  std::string schedule = "visits";  //!< "visits" (per state) or "episodes" (per episode, all states)
 
   template <class V>
   void visit(V& v) {

@@ -7,9 +7,9 @@
  * A decision picks an action in the current combined state. With `repeat_until_change` (Asada's
  * action repetition) the action is held, control period after control period, until the state
  * changes, the episode ends or max_repeat periods passed; the decision then lasts k periods. What
- * counts as a change is `repeat_scope`: "state" (the default), any change of the combined state;
- * "vision_zone", a change of the vision state, of the sonar zone, or of the near-zone code; moving
- * from one far-zone map node to another alone does not end the decision (decisionHolds()). The
+ * counts as a change is `repeat_scope`: "state", any change of the combined state; "vision_zone" (the
+ * default), a change of the vision state, of the sonar zone, or of the near-zone code; moving from one
+ * far-zone map node to another alone does not end the decision (decisionHolds()). The
  * Q update of a decision is
  *   Q(s,a) <- (1 - alpha) Q(s,a) + alpha (r + g max_a' Q(s',a')),  g = gamma^k (discount_per_period)
  * or gamma (per decision); r = 1 on reaching the target, collision_reward on a collision, 0 otherwise,
@@ -43,18 +43,18 @@ namespace learning {
 struct LearnConfig {
   double alpha = 0.2;                 //!< learning rate (the largest one with alpha_min > 0)
   double alpha_min = 0.0;             //!< > 0: per-(s,a) rate max(alpha_min, min(alpha, 1/(n+1))); 0: constant alpha
-  double gamma = 0.98;                //!< discount (per control period or per decision)
-  bool discount_per_period = true;    //!< discount gamma^k for a decision lasting k periods
+  double gamma = 0.9;                 //!< discount (per decision, or per control period)
+  bool discount_per_period = false;   //!< discount gamma^k for a decision lasting k periods (false: gamma per decision)
   bool repeat_until_change = true;    //!< hold an action until the state changes
   int max_repeat = 20;                //!< most control periods one decision lasts
   double collision_reward = 0.0;      //!< reward of a collision (the paper: 0)
   double step_reward = 0.0;           //!< reward per control period (< 0: a cost of time; the paper: 0)
   double initial_q = 0.0;             //!< initial value of every Q(s,a) (the paper: e.g. all zeros; > 0 is optimistic)
-  std::string repeat_scope = "state"; //!< what ends a repeated action: "state" or "vision_zone" (file comment)
+  std::string repeat_scope = "vision_zone"; //!< what ends a repeated action: "state" or "vision_zone" (file comment)
   int replay_episodes = 0;            //!< after each episode, re-apply the last K episodes' updates (QLearner); 0: the paper
-  double lambda = 0.0;                //!< 0: one-step Q-learning online (the paper); > 0: episodic lambda-returns (QLearner)
-  bool timeout_terminal = false;      //!< a timeout ends the episode in a state of value 0 (the paper: not said)
-  bool reverse_actions = true;        //!< false: Bw/Bw, Bw/St and St/Bw are never chosen (the paper: all 9 actions)
+  double lambda = 0.95;               //!< 0: one-step Q-learning online (the paper); > 0: episodic lambda-returns (QLearner)
+  bool timeout_terminal = true;       //!< a timeout ends the episode in a state of value 0 (the paper: not said)
+  bool reverse_actions = false;       //!< false: Bw/Bw, Bw/St and St/Bw are never chosen (the paper: all 9 actions)
   BoltzmannConfig boltzmann;
 
   template <class V>

@@ -47,11 +47,11 @@ struct TrainConfig {
   int workers = 1;                    //!< threads that run a batch's episodes (see the file comment)
   int batch = 0;                      //!< episodes per batch on a frozen table; 0: as many as workers
   long long exploration_steps = 60000;//!< random-exploration control periods for the Kohonen map
-  long long max_episodes = 200000;    //!< stop here at the latest
+  long long max_episodes = 24000;     //!< stop here at the latest
   double max_seconds = 600.0;         //!< [s] stop here at the latest (wall time)
   int window = 100;                   //!< full-task trials in the moving success window
   double target_success = 0.95;       //!< stop when the window's success rate exceeds this
-  bool lem = true;                    //!< Learning from Easy Missions
+  bool lem = false;                   //!< Learning from Easy Missions
   double lem_start_distance = 0.55;   //!< [m] centre-to-centre start distance of the first level
   double lem_distance_step = 0.25;    //!< [m] added per level
   double lem_advance_rate = 0.8;      //!< success rate over lem_window that advances a level

@@ -23,8 +23,8 @@
  *    latency_window commands, wall clock, real time only), episodes, success rate, ordering anomalies,
  *    deadline accounting
  *
- * Real time (sync_tolerance > 0) deadline accounting: a fresh (paired) state is due every control_period of
- * wall time; on each period with none for 1.5 control periods the node counts a missed period and either
+ * Real time (sync_tolerance > 0) deadline accounting: a fresh (paired) state is due every control period of
+ * wall time (the control_period of the sim.yaml the policy was trained under, or the parameter control_period); on each period with none for 1.5 control periods the node counts a missed period and either
  * stops the wheels (on_missing_state stop, the default: a 0/0 command stamped now) or re-sends the last
  * command (hold, at most max_hold_periods in a row, then stop). Lockstep (sync_tolerance = 0) has no
  * deadline: the simulator waits for the command.
@@ -77,7 +77,7 @@ struct PolicyRosConfig {
   double min_rate = 1.0;           //!< [Hz] state rate below this is a diagnostics warning
   double max_rate = 10000.0;       //!< [Hz] state rate above this is a diagnostics warning
   double marker_height = 0.8;      //!< [m] height of the rviz text above base_link
-  double control_period = 0.2;     //!< [s] wall; real time (sync_tolerance > 0): a fresh state is due every period (0: no deadline accounting)
+  double control_period = 0.0;     //!< [s] wall; real time (sync_tolerance > 0): a fresh state is due every period (0: the policy's sim.yaml control_period)
   std::string on_missing_state = "stop";  //!< real time: a period without a fresh state: stop (wheels 0/0) or hold (re-send the last command)
   int max_hold_periods = 5;        //!< hold: stop anyway after this many missed periods in a row (0: hold forever)
   int latency_window = 1000;       //!< commands over which the latency percentiles are taken
@@ -100,7 +100,7 @@ struct PolicyRosConfig {
     v("min_rate", min_rate, 0.0, 1e6, "[Hz] lowest healthy state rate");
     v("max_rate", max_rate, 0.0, 1e9, "[Hz] highest healthy state rate");
     v("marker_height", marker_height, -10.0, 10.0, "[m] rviz text height above base_link");
-    v("control_period", control_period, 0.0, 60.0, "[s] real time: a fresh state is due every period (0: off)");
+    v("control_period", control_period, 0.0, 60.0, "[s] real time: a fresh state is due every period (0: the policy's own)");
     v("on_missing_state", on_missing_state, 0, 0, "real time, no fresh state in a period: stop or hold");
     v("max_hold_periods", max_hold_periods, 0, 1e6, "hold: stop after this many missed periods in a row (0: never)");
     v("latency_window", latency_window, 1, 1e6, "commands in the latency percentile window");
