@@ -6,7 +6,7 @@ install(TARGETS yamabico_learning
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-foreach(tool train evaluate)
+foreach(tool train evaluate policy)
   add_executable(yamabico_${tool} src/tools/${tool}.cpp)
   target_link_libraries(yamabico_${tool} yamabico_learning)
   target_compile_definitions(yamabico_${tool} PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,7 @@
 #include "yamabico_rl/learning/perception.h"
 
+#include <algorithm>
+
 namespace yamabico_rl {
 namespace learning {
 
@@ -25,6 +27,51 @@ const Observation& Perception::observe(const cv::Mat& bgr, const std::vector<dou
   obs_.sonar = obs_.sonar_state.state;
   obs_.state = space_.index(obs_.vision, obs_.sonar);
   return obs_;
+}
+
+Observation representativeObservation(const StateSpace& space, const sonar::SonarQuantizer& quantizer,
+                                      const vision::TrackerConfig& tracker, int state) {
+  Observation o;
+  space.split(state, o.vision, o.sonar);
+  o.state = state;
+  const vision::VisionStateConfig& vs = tracker.state;
+  vision::Detection& d = o.detection;
+  d.image_width = 160;
+  d.image_height = 120;
+  if (vision::isSeenState(o.vision)) {
+    const double left = vs.position_left_max, right = vs.position_right_min;
+    const double x[vision::kNumPositions] = {left / 2, (left + right) / 2, (right + 1.0) / 2};
+    const double m = vs.size_medium_min, l = vs.size_large_min;
+    const double h[vision::kNumSizes] = {m / 2, (m + l) / 2, (l + 1.0) / 2};
+    d.visible = true;
+    d.cx_norm = x[static_cast<int>(vision::statePosition(o.vision))];
+    d.size_measure = h[static_cast<int>(vision::stateSize(o.vision))];
+    d.cy_norm = 0.5;
+    d.bbox_norm = cv::Rect2d(d.cx_norm - d.size_measure * 0.375, 0.5 - d.size_measure / 2, d.size_measure * 0.75, d.size_measure);
+    d.area_norm = d.bbox_norm.width * d.bbox_norm.height;
+    d.cx = d.cx_norm * d.image_width - 0.5;
+    d.cy = d.cy_norm * d.image_height - 0.5;
+    d.bbox = cv::Rect(static_cast<int>(d.bbox_norm.x * d.image_width), static_cast<int>(d.bbox_norm.y * d.image_height),
+                      static_cast<int>(d.bbox_norm.width * d.image_width), static_cast<int>(d.bbox_norm.height * d.image_height));
+    d.area = d.bbox.area();
+    d.size_height = d.bbox.height;
+  } else {
+    d.cx_norm = o.vision == vision::kStateLostLeft ? 0.0 : 1.0;  // where it was seen last
+  }
+  const sonar::KohonenMap& map = quantizer.map();
+  const int first = quantizer.config().first_sonar;
+  o.ranges.assign(static_cast<size_t>(std::max(12, first + sonar::kFrontSonars)), map.maxRange());
+  if (o.sonar < quantizer.firstNearState()) {
+    const Eigen::VectorXd w = map.weight(o.sonar);
+    for (int i = 0; i < sonar::kFrontSonars; ++i) o.ranges[static_cast<size_t>(first + i)] = w(i) * map.maxRange();
+  } else {
+    const int code = o.sonar - quantizer.firstNearState();
+    for (int i = 0; i < sonar::kFrontSonars; ++i) {
+      if ((code >> i) & 1) o.ranges[static_cast<size_t>(first + i)] = quantizer.config().near_threshold / 2;
+    }
+  }
+  o.sonar_state = quantizer.quantize(o.ranges.data() + first);
+  return o;
 }
 
 }  // namespace learning

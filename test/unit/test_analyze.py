@@ -20,10 +20,13 @@ NEAR = 128
 SONAR = FAR + NEAR
 LEFT_BITS, RIGHT_BITS = 0b1110000, 0b0000111
 FW_FW, FW_BW, BW_FW, ST_BW, ST_FW = 8, 6, 2, 3, 5
+ALL_ACTIONS = "train:\n  learning:\n    reverse_actions: true\n"  # a recorded config with the paper's 9 actions
 
 
-def fnv1a64(data):
-    h = 1469598103934665603
+def fnv1a64(data, basis=1469598103934665603):
+    """learning::contentHash (the names of a policy's files): FNV-1a 64 with its own offset basis; with the
+    standard basis 14695981039346656037, the map file's checksum (docs/SOM.md)."""
+    h = basis
     for c in data:
         h = ((h ^ c) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
     return "%016x" % h
@@ -63,6 +66,7 @@ def write_policy(d, q, map_hash_ok=True, truncate=False, config=None, config_has
     weights = "\n".join(" ".join("%.3f" % (0.2 + 0.1 * ((n + i) % 8)) for i in range(7)) for n in range(FAR))
     text = ("yamabico_som 1\n# synthetic\ninputs 7\ncols 2\nrows 2\ntopology rectangular\nmax_range 2.5\n"
             "weights %d\n%s\nend\n" % (FAR, weights)).encode()
+    text += b"checksum " + fnv1a64(text, 14695981039346656037).encode() + b"\n"  # docs/SOM.md
     name = "som_%s.map" % (fnv1a64(text) if map_hash_ok else "0" * 16)
     with open(os.path.join(d, name), "wb") as f:
         f.write(text)
@@ -91,7 +95,9 @@ class TestAnalyze(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory(prefix="test_analyze_")
         cls.policy = os.path.join(cls.tmp.name, "policy")
         cls.out = os.path.join(cls.tmp.name, "plots")
-        write_policy(cls.policy, pattern())
+        # Its config allows all 9 actions (the pattern uses backward moves; without a record the package's
+        # defaults would mask them).
+        write_policy(cls.policy, pattern(), config=ALL_ACTIONS)
         cls.proc = run(cls.policy, cls.out)
         lines = cls.proc.stdout.strip().splitlines()
         cls.result = json.loads(lines[-1]) if cls.proc.returncode == 0 and lines else None
@@ -195,7 +201,7 @@ class TestRefused(unittest.TestCase):
 
     def test_directory_without_table(self):
         os.makedirs(os.path.join(self.tmp.name, "empty"))
-        self.refused(os.path.join(self.tmp.name, "empty"), "cannot read")
+        self.refused(os.path.join(self.tmp.name, "empty"), "no policy at")
 
     def test_truncated_table(self):
         d = os.path.join(self.tmp.name, "truncated")

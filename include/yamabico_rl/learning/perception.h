@@ -52,5 +52,16 @@ class Perception {
   Observation obs_;
 };
 
+/**
+ * @brief An observation typical of the combined state @p state, for asking a policy about a state rather
+ * than about a reading (`./yamabico policy values`, analyze): the tracker's measures at the middle of the
+ * vision state's position and size bins of @p tracker (a square blob; not visible in the lost states, the
+ * last centroid on the lost side), and the 7 front ranges of the far-zone node's prototype or, in the near
+ * zone, half D_T for each occupied sonar of the code and the map's maximum range for the others (all 12
+ * ranges, the back ones at maximum range). Throws std::out_of_range for a state outside the space.
+ */
+Observation representativeObservation(const StateSpace& space, const sonar::SonarQuantizer& quantizer,
+                                      const vision::TrackerConfig& tracker, int state);
+
 }  // namespace learning
 }  // namespace yamabico_rl
