@@ -21,7 +21,7 @@ install(TARGETS yamabico_ros_common yamabico_sim_ros yamabico_explorer_ros
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 yamabico_install_programs(yamabico_sim yamabico_explorer)
 
-catkin_install_python(PROGRAMS scripts/make_urdf.py scripts/yamabico_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/yamabico_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The planar orientation shared by the simulator, the emulator and the base driver (header-only).
 yamabico_add_gtest(test_yaw test/unit/test_yaw.cpp)

@@ -1,5 +1,5 @@
 # Command-line tools behind ./yamabico that use the simulator core (no ROS).
-foreach(tool scene scenarios explore bench_sim)
+foreach(tool scene scenarios explore bench_sim urdf)
   add_executable(yamabico_${tool} src/tools/${tool}.cpp)
   target_link_libraries(yamabico_${tool} yamabico_sim_core)
   if(tool STREQUAL "scene")

@@ -44,7 +44,7 @@
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
 
   <param name="/use_sim_time" value="false"/>
-  <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
+  <param name="robot_description" command="rosrun yamabico_rl yamabico_urdf $(arg sim_config)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 
   <!-- The base: the robot on `port`, or the emulator's pseudo-terminal. -->

@@ -28,7 +28,7 @@
   <arg name="required" default="true" doc="end the launch when q_policy is done"/>
 
   <param name="/use_sim_time" value="true"/>
-  <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
+  <param name="robot_description" command="rosrun yamabico_rl yamabico_urdf $(arg sim_config)"/>
 
   <include file="$(find yamabico_rl)/launch/yamabico_sim.launch">
     <arg name="sim_config" value="$(arg sim_config)"/>
