@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(yamabico_rl)
+# ./yamabico (the package's entry point) and fuzz/run (behind ./yamabico fuzz) run from the source tree.
+#catkin_lint: ignore uninstalled_script[script=yamabico] uninstalled_script[script=fuzz/run]
 
 # Learning and the simulator must run at full speed: never default to an unoptimised build.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -38,16 +40,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
-# Every message, service and reconfigure file in its folder is part of the package.
+# Every message and service file in its folder is part of the package; the target_tracker's reconfigure file.
 file(GLOB YAMABICO_MSG_FILES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
 file(GLOB YAMABICO_SRV_FILES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/srv ${PROJECT_SOURCE_DIR}/srv/*.srv)
-file(GLOB YAMABICO_CFG_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
 add_message_files(FILES ${YAMABICO_MSG_FILES})
 add_service_files(FILES ${YAMABICO_SRV_FILES})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
-if(YAMABICO_CFG_FILES)
-  generate_dynamic_reconfigure_options(${YAMABICO_CFG_FILES})
-endif()
+generate_dynamic_reconfigure_options(cfg/Tracker.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -57,22 +56,24 @@ catkin_package(
 include_directories(include ${catkin_INCLUDE_DIRS})
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
-# One cmake/<area>.cmake per part of the package (core libraries, ROS wrappers, tools, tests).
-# Targets may refer to each other across parts: CMake resolves them once everything is read.
-file(GLOB YAMABICO_CMAKE_PARTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/*.cmake)
-list(SORT YAMABICO_CMAKE_PARTS)
-# -DYAMABICO_SKIP_PARTS="a;b" leaves parts out (for work on one part while another is broken).
-set(YAMABICO_SKIP_PARTS "" CACHE STRING "cmake/<part>.cmake files to leave out")
-foreach(part ${YAMABICO_CMAKE_PARTS})
-  get_filename_component(part_name ${part} NAME_WE)
-  if(part_name IN_LIST YAMABICO_SKIP_PARTS)
-    message(STATUS "yamabico_rl: leaving out part ${part_name}")
-    continue()
-  endif()
-  include(${part})
-endforeach()
-
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-if(EXISTS ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml)
-  install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
 endif()
+
+# One cmake/<area>.cmake per area of the package, each with its libraries, nodes, tools and tests. Targets
+# may refer to each other across areas: CMake resolves them once everything is read. The fuzz targets come
+# first: with -DYAMABICO_FUZZ=ON they instrument the libraries declared after them.
+set(YAMABICO_GRAPH yamabico_sim target_tracker sonar_quantizer q_policy)  # the nodes of the control loop
+include(cmake/functions.cmake)
+include(cmake/fuzz.cmake)
+include(cmake/common.cmake)
+include(cmake/sim.cmake)
+include(cmake/vision.cmake)
+include(cmake/sonar.cmake)
+include(cmake/learning.cmake)
+include(cmake/base.cmake)
+include(cmake/system.cmake)
+
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

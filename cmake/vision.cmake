@@ -1,50 +1,18 @@
-# Vision (issue 3): the yellow-blob tracker core (ROS-free), its node / nodelet, tools and tests.
-
-# Core library: colour threshold, blob tracker, vision states, debug drawing, synthetic scenes.
+# Vision: the yellow-blob tracker, the 11 vision states, debug drawing and synthetic scenes (yamabico_vision,
+# ROS-free); the target_tracker node (and nodelet); the tools track, bench tracker and bench vision_accuracy
+# (the simulator's images against its geometry); their tests.
 file(GLOB YAMABICO_VISION_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/vision/*.cpp)
-add_library(yamabico_vision ${YAMABICO_VISION_SRC})
-target_link_libraries(yamabico_vision PUBLIC ${OpenCV_LIBS})
+yamabico_add_core_library(yamabico_vision ${YAMABICO_VISION_SRC} LIBS ${OpenCV_LIBS})
 
-# ROS wrapper (also the target_tracker nodelet's library) and the node.
-add_library(yamabico_tracker_ros src/ros/tracker_ros.cpp)
-target_link_libraries(yamabico_tracker_ros yamabico_vision ${catkin_LIBRARIES})
-add_dependencies(yamabico_tracker_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+yamabico_add_ros_library(yamabico_tracker_ros src/ros/tracker_ros.cpp LIBS yamabico_vision)
+yamabico_add_program(target_tracker src/nodes/target_tracker_node.cpp yamabico_tracker_ros)
 
-add_executable(target_tracker src/nodes/target_tracker_node.cpp)
-target_link_libraries(target_tracker yamabico_tracker_ros)
+yamabico_add_program(yamabico_track src/tools/track.cpp yamabico_vision yamabico_common)
+yamabico_add_program(yamabico_bench_tracker src/tools/bench_tracker.cpp yamabico_vision yamabico_sim_core yamabico_common)
+yamabico_add_program(yamabico_bench_vision_accuracy src/tools/eval_tracker.cpp yamabico_vision yamabico_sim_core)
 
-# Tools behind ./yamabico: track (images -> JSON), bench tracker (speed), bench vision_accuracy
-# (simulator images against the simulator's geometry).
-add_executable(yamabico_track src/tools/track.cpp)
-target_link_libraries(yamabico_track yamabico_vision yamabico_common)
-add_executable(yamabico_bench_tracker src/tools/bench_tracker.cpp)
-target_link_libraries(yamabico_bench_tracker yamabico_vision yamabico_sim_core yamabico_common)
-add_executable(yamabico_bench_vision_accuracy src/tools/eval_tracker.cpp)
-target_link_libraries(yamabico_bench_vision_accuracy yamabico_vision yamabico_sim_core)
-foreach(t yamabico_track yamabico_bench_tracker yamabico_bench_vision_accuracy)
-  target_compile_definitions(${t} PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endforeach()
-
-install(TARGETS yamabico_vision yamabico_tracker_ros
-        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-yamabico_install_programs(target_tracker yamabico_track yamabico_bench_tracker yamabico_bench_vision_accuracy)
-
-# Unit tests (no ROS master).
-yamabico_add_gtest(test_blob_tracker test/unit/test_blob_tracker.cpp yamabico_vision)
+yamabico_add_gtest(test_blob_tracker test/unit/test_blob_tracker.cpp yamabico_vision ${OpenCV_LIBS})
 yamabico_add_gtest(test_blob_tracker_config test/unit/test_blob_tracker_config.cpp yamabico_vision yamabico_common)
 yamabico_add_gtest(test_vision_state test/unit/test_vision_state.cpp yamabico_vision)
-if(TARGET test_blob_tracker_config)
-  target_compile_definitions(test_blob_tracker_config PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
-if(TARGET test_blob_tracker)
-  target_link_libraries(test_blob_tracker ${OpenCV_LIBS})
-endif()
-
-# Node tests (rostest).
-if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
-  add_rostest_gtest(test_tracker_node test/ros/tracker.test test/ros/test_tracker_node.cpp)
-  target_link_libraries(test_tracker_node yamabico_vision ${catkin_LIBRARIES})
-  add_dependencies(test_tracker_node ${${PROJECT_NAME}_EXPORTED_TARGETS} target_tracker)
-endif()
+yamabico_add_rostest_gtest(test_tracker_node test/ros/tracker.test test/ros/test_tracker_node.cpp
+                           LIBS yamabico_vision NEEDS target_tracker)

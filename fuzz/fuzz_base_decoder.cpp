@@ -1,10 +1,7 @@
 // libFuzzer target of the base frame decoder (include/yamabico_rl/base/frame_decoder.h).
 //
-// Build (not part of the default build; needs clang):
-//   cmake -S . -B /tmp/fuzz -DYAMABICO_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
-//         -DCATKIN_ENABLE_TESTING=OFF ... (or colcon with --cmake-args) ; make fuzz_base_decoder
-// Run:
-//   ./fuzz_base_decoder -max_total_time=600 fuzz/corpus/base_decoder
+// Build and run: ./yamabico fuzz base_decoder [--seconds N] (fuzz/README.md); the normal build replays its
+// committed corpus as a test (fuzz/replay.cpp).
 //
 // Besides memory safety (ASan, UBSan), each input checks the decoder's promises:
 //  1. every byte is accounted for: bytes == frame_bytes + garbage + damaged + buffered, and after

@@ -373,7 +373,9 @@ TEST(PolicyNode, LearnModeFromTheLaunchFileUpdatesAndSavesWhenDone) {
   }, 10)) << "nothing saved to " << save_dir;
   const learning::TableFiles p = learning::loadTable(save_dir);
   EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a0), saved);
-  if (a1 != a0) EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a1), alpha * (collision_reward + step_reward));
+  if (a1 != a0) {
+    EXPECT_DOUBLE_EQ(p.q.q(space.index(4, 10), a1), alpha * (collision_reward + step_reward));
+  }
   EXPECT_FALSE(p.config_yaml.empty());
   EXPECT_NE(p.summary_json.find("\"episodes\": 2"), std::string::npos) << p.summary_json;
   std::ifstream curve(save_dir + "/learning_curve.csv");

@@ -216,7 +216,9 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
   EXPECT_GT(waited, 0);
   EXPECT_GT(seen_a, 0);
   EXPECT_GT(seen_b, 0);
-  if (same_config) EXPECT_EQ(kept_previous_config, 0) << "one config is never rewritten";
+  if (same_config) {
+    EXPECT_EQ(kept_previous_config, 0) << "one config is never rewritten";
+  }
 
   // The leftovers do not disturb a later save and load.
   saveBoth(tmp.path, b);

@@ -306,7 +306,9 @@ TEST_F(ReadingsTest, DisabledMotorsHoldStopUntilEnabled) {
     at(t);
   }
   for (size_t i = 1; i < sent_.size(); ++i) {
-    if (sent_[i].first > t0_ + ms(1)) EXPECT_EQ(sent_[i].second, wheels(0, 0));
+    if (sent_[i].first > t0_ + ms(1)) {
+      EXPECT_EQ(sent_[i].second, wheels(0, 0));
+    }
   }
   // A new session (the base restarted, HELLO enabled its motors): the host tells it again.
   base_->read(0.2);
