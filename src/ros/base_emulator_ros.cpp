@@ -36,7 +36,8 @@ struct AllParams {
 
 }  // namespace
 
-BaseEmulatorRos::BaseEmulatorRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv_(nh_priv) {
+BaseEmulatorRos::BaseEmulatorRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
+    : nh_(nh), nh_priv_(nh_priv), diagnostics_(nh, nh_priv, "yamabico_base_emulator") {
   AllParams all{cfg_, emu_cfg_, sim_cfg_};
   ros_params::load(nh_priv_, all);
   emu_cfg_.check();
@@ -98,9 +99,8 @@ BaseEmulatorRos::BaseEmulatorRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) 
   reset_srv_ = nh_priv_.advertiseService(names::kResetRandom, &BaseEmulatorRos::onResetRandom, this);
   set_srv_ = nh_priv_.advertiseService(names::kSetScenario, &BaseEmulatorRos::onSetScenario, this);
 
-  diagnostics_.setHardwareID("yamabico_base_emulator " + emu_cfg_.link);
-  diagnostics_.add("emulated base", this, &BaseEmulatorRos::diagnose);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });
+  diagnostics_.updater().setHardwareID("yamabico_base_emulator " + emu_cfg_.link);
+  diagnostics_.updater().add("emulated base", this, &BaseEmulatorRos::diagnose);
   if (cfg_.publish_camera) {
     camera_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / cfg_.camera_rate), &BaseEmulatorRos::onCameraTimer, this);
   }

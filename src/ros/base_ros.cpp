@@ -46,7 +46,8 @@ int nearestLevel(double speed, double wheel_speed) {
   return 0;
 }
 
-BaseRos::BaseRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv_(nh_priv) {
+BaseRos::BaseRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
+    : nh_(nh), nh_priv_(nh_priv), diagnostics_(nh, nh_priv, "yamabico_base") {
   ros_params::load(nh_priv_, cfg_);
   cfg_.check();
   odometry_.setGeometry(cfg_.ticks_per_metre > 0 ? cfg_.ticks_per_metre : 10000.0, cfg_.wheel_track);
@@ -56,9 +57,8 @@ BaseRos::BaseRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_pr
   wheel_sub_ = nh_.subscribe(names::kWheelCmd, 10, &BaseRos::onWheelCommand, this, ros::TransportHints().tcpNoDelay());
   twist_sub_ = nh_.subscribe("cmd_vel", 10, &BaseRos::onCmdVel, this, ros::TransportHints().tcpNoDelay());
 
-  diagnostics_.setHardwareID("yamabico_base " + cfg_.link.port);
-  diagnostics_.add("serial link", this, &BaseRos::diagnose);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });
+  diagnostics_.updater().setHardwareID("yamabico_base " + cfg_.link.port);
+  diagnostics_.updater().add("serial link", this, &BaseRos::diagnose);
   last_diag_ = ros::WallTime::now();
 
   base::HostLink::Callbacks cb;

@@ -1,6 +1,9 @@
 #include "yamabico_rl/ros/conversions.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/sim/scenario.h"
@@ -142,6 +145,28 @@ visualization_msgs::MarkerArray worldMarkers(const sim::SimConfig& c, const sim:
   return arr;
 }
 
+SonarState toMsg(const sonar::SonarState& s, const std::array<double, sonar::kFrontSonars>& used, int state_count,
+                 const std_msgs::Header& header) {
+  SonarState m;
+  m.header = header;
+  m.zone = s.zone == sonar::Zone::kFar ? SonarState::FAR : SonarState::NEAR;
+  m.winner = static_cast<int16_t>(s.winner);
+  m.code = s.code;
+  m.state = static_cast<uint16_t>(s.state);
+  m.state_count = static_cast<uint16_t>(state_count);
+  m.quantization_distance = static_cast<float>(s.distance);
+  m.invalid_mask = s.invalid_mask;
+  m.clamped_mask = s.clamped_mask;
+  for (int i = 0; i < sonar::kFrontSonars; ++i) m.ranges[i] = static_cast<float>(used[i]);
+  return m;
+}
+
+bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sonar::kFrontSonars>& out) {
+  if (first_sonar < 0 || msg.ranges.size() < static_cast<std::size_t>(first_sonar + sonar::kFrontSonars)) return false;
+  for (int i = 0; i < sonar::kFrontSonars; ++i) out[i] = msg.ranges[static_cast<std::size_t>(first_sonar + i)];
+  return true;
+}
+
 learning::VisionInput toVisionInput(const TargetObservation& m) {
   learning::VisionInput v;
   v.stamp = toStamp(m.header.stamp);
@@ -187,6 +212,104 @@ visualization_msgs::Marker motorsMarker(bool enabled, const std::string& frame, 
   m.color.b = 0.1f;
   m.color.a = 1.0f;
   return m;
+}
+
+PolicyStatus toStatusMsg(const learning::AgentStep& st, const learning::OnlineAgent& agent, const std::string& mode) {
+  using Role = learning::AgentStep::Role;
+  const learning::Policy& policy = agent.policy();
+  learning::Observation obs;
+  obs.vision = st.vision;
+  obs.sonar = st.sonar;
+  obs.state = st.state;
+  double q[learning::kNumActions];
+  policy.actionValues(obs, q);
+  const learning::EpisodeLog& log = agent.log();
+  const learning::AgentCounters& c = agent.counters();
+  PolicyStatus m;
+  m.header.stamp = toRosTime(st.stamp);
+  m.header.frame_id = names::kBaseFrame;
+  m.mode = mode;
+  m.role = learning::roleName(st.role);
+  m.state = static_cast<uint16_t>(st.state);
+  m.state_count = static_cast<uint16_t>(agent.space().size());
+  m.vision_state = static_cast<uint8_t>(st.vision);
+  m.vision_state_name = vision::stateName(st.vision);
+  m.sonar_state = static_cast<uint16_t>(st.sonar);
+  m.sonar_zone = static_cast<uint8_t>(st.sonar_zone);
+  m.action = static_cast<int8_t>(st.action);
+  m.action_name = st.action >= 0 ? learning::actionName(st.action) : "";
+  m.periods = static_cast<uint16_t>(std::min(st.periods, 65535));
+  for (int a = 0; a < learning::kNumActions; ++a) {
+    m.q[a] = q[a];
+    m.allowed[a] = (policy.actionMask() >> a) & 1u;
+  }
+  m.temperature = st.temperature;
+  m.episode = st.episode;
+  m.outcome = st.role == Role::kTerminal ? sim::outcomeName(st.outcome) : "";
+  m.episodes = static_cast<uint32_t>(log.episodes());
+  m.successes = static_cast<uint32_t>(log.successes());
+  m.success_rate = log.windowSuccess();
+  m.window = static_cast<uint32_t>(log.windowSize());
+  const long long ended = log.episodes() - log.resets();
+  m.success_rate_total = ended > 0 ? static_cast<double>(log.successes()) / static_cast<double>(ended) : 0.0;
+  m.decisions = c.decisions;
+  m.updates = c.updates;
+  m.late_episode_events = static_cast<uint32_t>(c.late_events);
+  return m;
+}
+
+visualization_msgs::Marker policyMarker(const learning::AgentStep& st, const learning::OnlineAgent& agent,
+                                        const std::string& mode, double height) {
+  using Role = learning::AgentStep::Role;
+  const learning::Policy& policy = agent.policy();
+  learning::Observation obs;
+  obs.vision = st.vision;
+  obs.sonar = st.sonar;
+  obs.state = st.state;
+  double q[learning::kNumActions];
+  policy.actionValues(obs, q);
+  const unsigned allowed = policy.actionMask();
+  visualization_msgs::Marker mk;
+  mk.header.stamp = toRosTime(st.stamp);
+  mk.header.frame_id = names::kBaseFrame;
+  mk.ns = "q_policy";
+  mk.id = 0;
+  mk.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  mk.action = visualization_msgs::Marker::ADD;
+  mk.pose.position.z = height;
+  mk.pose.orientation.w = 1.0;
+  mk.scale.z = 0.12;
+  mk.color.r = mk.color.g = mk.color.b = 1.0f;
+  mk.color.a = 1.0f;
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  const int first_near = policy.map().nodeCount();
+  os << vision::stateShortName(st.vision) << " | ";
+  if (st.sonar < first_near) {
+    os << "far " << st.sonar;
+  } else {
+    os << "near 0x" << std::hex << std::setw(2) << std::setfill('0') << (st.sonar - first_near) << std::dec
+       << std::setfill(' ');
+  }
+  os << "\n";
+  if (st.role == Role::kTerminal) {
+    os << sim::outcomeName(st.outcome);
+  } else if (st.action >= 0) {
+    os << learning::actionName(st.action) << (st.role == Role::kHold ? " (held)" : "") << "  Q " << std::setprecision(3)
+       << q[st.action];
+  }
+  os << "\nQ";  // the 9 values, in the action order of the legend; "-": masked
+  for (int b = 0; b < learning::kNumActions; ++b) {
+    if ((allowed >> b) & 1u) {
+      os << " " << std::setprecision(2) << q[b];
+    } else {
+      os << " -";
+    }
+  }
+  os << "\n" << mode << "  T " << std::setprecision(3) << st.temperature << "  ep " << st.episode << "  "
+     << std::setprecision(0) << 100.0 * agent.log().windowSuccess() << " %";
+  mk.text = os.str();
+  return mk;
 }
 
 }  // namespace yamabico_rl

@@ -38,18 +38,10 @@ struct NodeParams {
   }
 };
 
-std::string stateLabel(const AgentStep& s, int first_near) {
-  std::ostringstream os;
-  os << vision::stateShortName(s.vision) << " | ";
-  if (s.sonar < first_near) os << "far " << s.sonar;
-  else os << "near 0x" << std::hex << std::setw(2) << std::setfill('0') << (s.sonar - first_near);
-  return os.str();
-}
-
 }  // namespace
 
 PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
-    : nh_(nh), nh_priv_(nh_priv), updater_(nh, nh_priv) {
+    : nh_(nh), nh_priv_(nh_priv), diagnostics_(nh, nh_priv, "q_policy", [this] { checkClock(); }) {
   start_wall_ = ros::WallTime::now();
   // The policy first: the configuration it was trained under gives the defaults of the parameters.
   std::string policy_dir;
@@ -164,17 +156,12 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   cmd_pub_ = nh_.advertise<WheelCommand>(names::kWheelCmd, 10);
   status_pub_ = nh_.advertise<PolicyStatus>(names::kPolicyStatus, 10);
   marker_pub_ = nh_.advertise<visualization_msgs::Marker>(names::kPolicyMarker, 10);
-  updater_.setHardwareID("q_policy");
   freq_min_ = cfg_.min_rate;
   freq_max_ = cfg_.max_rate;
   state_rate_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
       diagnostic_updater::FrequencyStatusParam(&freq_min_, &freq_max_, 0.1, 10), "state rate");
-  updater_.add(*state_rate_);
-  updater_.add("q_policy", this, &PolicyRos::diagnose);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    checkClock();
-    updater_.force_update();
-  });
+  diagnostics_.updater().add(*state_rate_);
+  diagnostics_.updater().add("q_policy", this, &PolicyRos::diagnose);
   latency_.size = obs_latency_.size = static_cast<size_t>(cfg_.latency_window);
   // The decision period is the one the policy was trained with (its sim.yaml), unless given.
   if (cfg_.control_period <= 0.0) cfg_.control_period = setup_.sim.control_period;
@@ -209,26 +196,8 @@ PolicyRos::~PolicyRos() {
   }
 }
 
-void LatencyWindow::add(double x) {
-  if (ring.size() < size) {
-    ring.push_back(x);
-  } else {
-    ring[next] = x;
-    next = (next + 1) % ring.size();
-  }
-  ++total;
-}
-
-double LatencyWindow::percentile(double p) const {
-  if (ring.empty()) return 0.0;
-  std::vector<double> v = ring;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::max(1.0, std::ceil(p * v.size()))) - 1);
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
-}
-
 void PolicyRos::checkClock() {
-  if (!ros::Time::isSimTime() || finished_ || failed_) return;
+  if (!agent_ || !ros::Time::isSimTime() || finished_ || failed_) return;
   const ros::Time now = ros::Time::now();
   if (now.isZero()) return;  // no clock yet
   const ros::Time high = clock_high_;
@@ -388,86 +357,8 @@ void PolicyRos::publishCommand(int action, const ros::Time& stamp, const ros::Ti
 }
 
 void PolicyRos::publishStatus(const AgentStep& st) {
-  const bool status = status_pub_.getNumSubscribers() > 0, marker = marker_pub_.getNumSubscribers() > 0;
-  if (!status && !marker) return;
-  const learning::Policy& policy = agent_->policy();
-  learning::Observation obs;
-  obs.vision = st.vision;
-  obs.sonar = st.sonar;
-  obs.state = st.state;
-  double q[learning::kNumActions];
-  policy.actionValues(obs, q);
-  const unsigned allowed = policy.actionMask();
-  const learning::EpisodeLog& log = agent_->log();
-  if (status) {
-    const learning::AgentCounters& c = agent_->counters();
-    PolicyStatus m;
-    m.header.stamp = toRosTime(st.stamp);
-    m.header.frame_id = names::kBaseFrame;
-    m.mode = cfg_.mode;
-    m.role = learning::roleName(st.role);
-    m.state = static_cast<uint16_t>(st.state);
-    m.state_count = static_cast<uint16_t>(agent_->space().size());
-    m.vision_state = static_cast<uint8_t>(st.vision);
-    m.vision_state_name = vision::stateName(st.vision);
-    m.sonar_state = static_cast<uint16_t>(st.sonar);
-    m.sonar_zone = static_cast<uint8_t>(st.sonar_zone);
-    m.action = static_cast<int8_t>(st.action);
-    m.action_name = st.action >= 0 ? learning::actionName(st.action) : "";
-    m.periods = static_cast<uint16_t>(std::min(st.periods, 65535));
-    for (int a = 0; a < learning::kNumActions; ++a) {
-      m.q[a] = q[a];
-      m.allowed[a] = (allowed >> a) & 1u;
-    }
-    m.temperature = st.temperature;
-    m.episode = st.episode;
-    m.outcome = st.role == AgentStep::Role::kTerminal ? sim::outcomeName(st.outcome) : "";
-    m.episodes = static_cast<uint32_t>(log.episodes());
-    m.successes = static_cast<uint32_t>(log.successes());
-    m.success_rate = log.windowSuccess();
-    m.window = static_cast<uint32_t>(log.windowSize());
-    const long long ended = log.episodes() - log.resets();
-    m.success_rate_total = ended > 0 ? static_cast<double>(log.successes()) / static_cast<double>(ended) : 0.0;
-    m.decisions = c.decisions;
-    m.updates = c.updates;
-    m.late_episode_events = static_cast<uint32_t>(c.late_events);
-    status_pub_.publish(m);
-  }
-  if (marker) {
-    visualization_msgs::Marker mk;
-    mk.header.stamp = toRosTime(st.stamp);
-    mk.header.frame_id = names::kBaseFrame;
-    mk.ns = "q_policy";
-    mk.id = 0;
-    mk.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-    mk.action = visualization_msgs::Marker::ADD;
-    mk.pose.position.z = cfg_.marker_height;
-    mk.pose.orientation.w = 1.0;
-    mk.scale.z = 0.12;
-    mk.color.r = mk.color.g = mk.color.b = 1.0f;
-    mk.color.a = 1.0f;
-    std::ostringstream os;
-    os.setf(std::ios::fixed);
-    os << stateLabel(st, policy.map().nodeCount()) << "\n";
-    if (st.role == AgentStep::Role::kTerminal) {
-      os << sim::outcomeName(st.outcome);
-    } else if (st.action >= 0) {
-      os << learning::actionName(st.action) << (st.role == AgentStep::Role::kHold ? " (held)" : "") << "  Q "
-         << std::setprecision(3) << q[st.action];
-    }
-    os << "\nQ";  // the 9 values, in the action order of the legend; "-": masked
-    for (int b = 0; b < learning::kNumActions; ++b) {
-      if ((allowed >> b) & 1u) {
-        os << " " << std::setprecision(2) << q[b];
-      } else {
-        os << " -";
-      }
-    }
-    os << "\n" << cfg_.mode << "  T " << std::setprecision(3) << st.temperature << "  ep " << st.episode << "  "
-       << std::setprecision(0) << 100.0 * log.windowSuccess() << " %";
-    mk.text = os.str();
-    marker_pub_.publish(mk);
-  }
+  if (status_pub_.getNumSubscribers() > 0) status_pub_.publish(toStatusMsg(st, *agent_, cfg_.mode));
+  if (marker_pub_.getNumSubscribers() > 0) marker_pub_.publish(policyMarker(st, *agent_, cfg_.mode, cfg_.marker_height));
 }
 
 void PolicyRos::finish() {

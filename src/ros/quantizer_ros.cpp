@@ -16,28 +16,6 @@
 
 namespace yamabico_rl {
 
-SonarState toMsg(const sonar::SonarState& s, const std::array<double, sonar::kFrontSonars>& used, int state_count,
-                 const std_msgs::Header& header) {
-  SonarState m;
-  m.header = header;
-  m.zone = s.zone == sonar::Zone::kFar ? SonarState::FAR : SonarState::NEAR;
-  m.winner = static_cast<int16_t>(s.winner);
-  m.code = s.code;
-  m.state = static_cast<uint16_t>(s.state);
-  m.state_count = static_cast<uint16_t>(state_count);
-  m.quantization_distance = static_cast<float>(s.distance);
-  m.invalid_mask = s.invalid_mask;
-  m.clamped_mask = s.clamped_mask;
-  for (int i = 0; i < sonar::kFrontSonars; ++i) m.ranges[i] = static_cast<float>(used[i]);
-  return m;
-}
-
-bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sonar::kFrontSonars>& out) {
-  if (first_sonar < 0 || msg.ranges.size() < static_cast<std::size_t>(first_sonar + sonar::kFrontSonars)) return false;
-  for (int i = 0; i < sonar::kFrontSonars; ++i) out[i] = msg.ranges[static_cast<std::size_t>(first_sonar + i)];
-  return true;
-}
-
 std::string howToMakeAMap(const std::string& path) {
   const std::string out = path.empty() ? "config/som_map.txt" : path;
   return "make one from exploration data with `./yamabico explore --steps 100000 --out exploration.csv` then "
@@ -46,7 +24,7 @@ std::string howToMakeAMap(const std::string& path) {
 }
 
 QuantizerRos::QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
-    : nh_(nh), nh_priv_(nh_priv), updater_(nh, nh_priv) {
+    : nh_(nh), nh_priv_(nh_priv), diagnostics_(nh, nh_priv, "sonar_quantizer") {
   ros_params::load(nh_priv_, cfg_);
   if (!cfg_.policy.empty()) {
     if (!cfg_.map_file.empty()) {
@@ -85,15 +63,13 @@ QuantizerRos::QuantizerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   pub_ = nh_.advertise<SonarState>(names::kSonarState, 10);
   zone_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(names::kSonarZoneMarkers, 2);
 
-  updater_.setHardwareID("sonar_quantizer");
   freq_min_ = cfg_.min_rate;
   freq_max_ = cfg_.max_rate;
   input_rate_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
       diagnostic_updater::FrequencyStatusParam(&freq_min_, &freq_max_, 0.1, 10), "sonar input rate");
-  updater_.add(*input_rate_);
-  updater_.add("sonar quantizer", this, &QuantizerRos::diagnose);
+  diagnostics_.updater().add(*input_rate_);
+  diagnostics_.updater().add("sonar quantizer", this, &QuantizerRos::diagnose);
   // Wall-clock reports, so that a stopped input (or a stopped /clock) still shows up.
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
   // Last: in a nodelet manager a callback may run on another thread as soon as this returns.
   sub_ = nh_.subscribe(names::kSonar, 10, &QuantizerRos::onSonar, this);
 }
@@ -132,7 +108,6 @@ void QuantizerRos::onSonar(const SonarArray::ConstPtr& msg) {
   if (mismatch)
     ROS_WARN_THROTTLE(10.0, "sonar_quantizer: the sonar reports max_range %.3f m, the map was trained for %.3f m",
                       msg->max_range, quantizer_->map().maxRange());
-  updater_.update();
 }
 
 void QuantizerRos::publishZoneMarkers(const SonarArray& msg, const sonar::Readings& used) {

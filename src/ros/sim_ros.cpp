@@ -45,7 +45,8 @@ sim::Pose2D relativePose(const sim::Pose2D& origin, const sim::Pose2D& p) {
 
 }  // namespace
 
-SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv_(nh_priv) {
+SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
+    : nh_(nh), nh_priv_(nh_priv), diagnostics_(nh, nh_priv, "yamabico_sim") {
   NodeAndSimParams all{cfg_, sim_cfg_};
   ros_params::load(nh_priv_, all);
   sim_cfg_.check();
@@ -69,8 +70,7 @@ SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv) : nh_(nh), nh_priv
     camera_pub_ = it.advertiseCamera(names::kCameraImage, 2);
   }
   if (cfg_.lockstep) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10, true);
-  diagnostics_.setHardwareID("yamabico_sim");
-  diagnostics_.add("simulator", this, &SimRos::diagnose);
+  diagnostics_.updater().add("simulator", this, &SimRos::diagnose);
 
   startEpisode(nextScenario());
   if (cfg_.lockstep) {
@@ -108,7 +108,7 @@ bool SimRos::setMotors(bool enabled, std_srvs::Trigger::Response& res) {
   res.message = enabled ? "motors enabled: the next wheel command drives"
                         : "motors disabled: every wheel command is applied as stop until ~enable_motors";
   ROS_INFO("yamabico_sim: %s", res.message.c_str());
-  diagnostics_.force_update();
+  diagnostics_.force();
   return true;
 }
 
@@ -206,7 +206,6 @@ void SimRos::onWheelCommand(const WheelCommand::ConstPtr& msg) {
   } else {
     finishPeriod(r);
   }
-  diagnostics_.update();
 }
 
 void SimRos::onPhysicsTimer(const ros::WallTimerEvent&) {
@@ -217,7 +216,6 @@ void SimRos::onPhysicsTimer(const ros::WallTimerEvent&) {
     physics_in_period_ = 0;
     finishPeriod(world_->endControlPeriod());
   }
-  diagnostics_.update();
 }
 
 bool SimRos::sameRate() const { return cfg_.publish_camera && std::abs(cfg_.camera_rate - cfg_.sensor_rate) < 1e-9; }

@@ -21,7 +21,7 @@
  * `~set_faults` (the random faults of the faults/... parameters on or off). yamabico_rl/ResetRandom
  * `~reset_random` and yamabico_rl/SetScenario `~set_scenario` place a new episode.
  */
-#include <diagnostic_updater/diagnostic_updater.h>
+#include "yamabico_rl/ros/diagnostics.h"
 #include <image_transport/image_transport.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -84,9 +84,9 @@ class BaseEmulatorRos {
   image_transport::CameraPublisher camera_pub_;
   ros::Subscriber odom_sub_;
   ros::ServiceServer connected_srv_, silent_srv_, faults_srv_, reset_srv_, set_srv_;
-  ros::WallTimer camera_timer_, truth_timer_, diag_timer_;
+  ros::WallTimer camera_timer_, truth_timer_;
   tf2_ros::TransformBroadcaster tf_;
-  diagnostic_updater::Updater diagnostics_;
+  NodeDiagnostics diagnostics_;
 
   std::mutex mutex_;
   std::unique_ptr<base::BaseEmulator> emu_;

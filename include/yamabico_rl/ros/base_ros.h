@@ -30,7 +30,7 @@
  * decodes; command callbacks write their frame at once from the spinner thread. One mutex guards
  * the link.
  */
-#include <diagnostic_updater/diagnostic_updater.h>
+#include "yamabico_rl/ros/diagnostics.h"
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
@@ -117,8 +117,7 @@ class BaseRos {
   ros::ServiceServer enable_srv_, disable_srv_;
   std::vector<ros::Publisher> range_pubs_;
   tf2_ros::TransformBroadcaster tf_;
-  diagnostic_updater::Updater diagnostics_;
-  ros::WallTimer diag_timer_;
+  NodeDiagnostics diagnostics_;
 
   std::mutex mutex_;
   std::unique_ptr<base::HostLink> link_;

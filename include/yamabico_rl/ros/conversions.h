@@ -9,7 +9,9 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "yamabico_rl/EpisodeEvent.h"
+#include "yamabico_rl/PolicyStatus.h"
 #include "yamabico_rl/Scenario.h"
+#include "yamabico_rl/SonarArray.h"
 #include "yamabico_rl/SonarState.h"
 #include "yamabico_rl/TargetObservation.h"
 #include "yamabico_rl/learning/online_agent.h"
@@ -41,6 +43,13 @@ visualization_msgs::Marker motorsMarker(bool enabled, const std::string& frame, 
 /** @brief Markers of the field (floor, walls), the target and the obstacle, in the map frame. */
 visualization_msgs::MarkerArray worldMarkers(const sim::SimConfig& c, const sim::Scenario& s, const ros::Time& t);
 
+/** @brief The message of a quantized state; @p header is the input's. */
+SonarState toMsg(const sonar::SonarState& s, const std::array<double, sonar::kFrontSonars>& used,
+                 int state_count, const std_msgs::Header& header);
+
+/** @brief The 7 front readings [m] of an array, or false when it holds too few ranges. */
+bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sonar::kFrontSonars>& out);
+
 /** @brief A ROS time as the agent's integer nanoseconds, and back. */
 inline learning::Stamp toStamp(const ros::Time& t) { return static_cast<learning::Stamp>(t.toNSec()); }
 inline ros::Time toRosTime(learning::Stamp s) {
@@ -53,5 +62,11 @@ inline ros::Time toRosTime(learning::Stamp s) {
 learning::VisionInput toVisionInput(const TargetObservation& m);
 learning::SonarInput toSonarInput(const SonarState& m);
 learning::EpisodeInput toEpisodeInput(const EpisodeEvent& m);
+
+/** @brief q_policy's status of one step (yamabico_rl/PolicyStatus): the state, the action, its values, the log. */
+PolicyStatus toStatusMsg(const learning::AgentStep& st, const learning::OnlineAgent& agent, const std::string& mode);
+/** @brief q_policy's rviz text of one step, @p height [m] above base_link: state, action, values, success rate. */
+visualization_msgs::Marker policyMarker(const learning::AgentStep& st, const learning::OnlineAgent& agent,
+                                        const std::string& mode, double height);
 
 }  // namespace yamabico_rl

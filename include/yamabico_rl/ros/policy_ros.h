@@ -39,7 +39,6 @@
  * others are accepted and unused). With a policy that records its training configuration, its values are
  * the defaults.
  */
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <ros/ros.h>
 
@@ -51,8 +50,10 @@
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/SonarState.h"
 #include "yamabico_rl/TargetObservation.h"
+#include "yamabico_rl/common/latency_window.h"
 #include "yamabico_rl/learning/online_agent.h"
 #include "yamabico_rl/learning/trainer.h"
+#include "yamabico_rl/ros/diagnostics.h"
 
 namespace yamabico_rl {
 
@@ -109,17 +110,6 @@ struct PolicyRosConfig {
   }
 };
 
-/** @brief The last `size` samples of a latency [s] and their percentiles. */
-struct LatencyWindow {
-  size_t size = 1000;
-  std::vector<double> ring;
-  size_t next = 0;
-  uint64_t total = 0;
-  void add(double x);
-  /** @brief p in (0, 1]: the smallest sample with at least p of the window at or below it (0 when empty). */
-  double percentile(double p) const;
-};
-
 class PolicyRos {
  public:
   /**
@@ -147,7 +137,7 @@ class PolicyRos {
   /** Real-time pairing: true (counted, warned) when @p stamp is older than max_state_age. */
   bool tooOld(const ros::Time& stamp, const char* what);
   void onDeadlineTimer(const ros::WallTimerEvent&);
-  void publishStatus(const learning::AgentStep& step);
+  void publishStatus(const learning::AgentStep& step);  // q_policy/status and q_policy/marker
   void finish();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   std::string summaryJson() const;
@@ -160,8 +150,8 @@ class PolicyRos {
 
   ros::Subscriber obs_sub_, sonar_sub_, episode_sub_;
   ros::Publisher cmd_pub_, status_pub_, marker_pub_;
-  ros::WallTimer save_timer_, diag_timer_, deadline_timer_;
-  diagnostic_updater::Updater updater_;
+  ros::WallTimer save_timer_, deadline_timer_;
+  NodeDiagnostics diagnostics_;
   double freq_min_ = 0.0, freq_max_ = 0.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> state_rate_;
 

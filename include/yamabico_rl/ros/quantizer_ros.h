@@ -23,6 +23,8 @@
 
 #include "yamabico_rl/SonarArray.h"
 #include "yamabico_rl/SonarState.h"
+#include "yamabico_rl/ros/conversions.h"
+#include "yamabico_rl/ros/diagnostics.h"
 #include "yamabico_rl/sonar/sonar_state.h"
 
 namespace yamabico_rl {
@@ -47,12 +49,7 @@ struct QuantizerRosConfig {
   }
 };
 
-/** @brief The message of a quantized state; @p header is the input's. */
-SonarState toMsg(const sonar::SonarState& s, const std::array<double, sonar::kFrontSonars>& used,
-                 int state_count, const std_msgs::Header& header);
 
-/** @brief The 7 front readings [m] of an array, or false when it holds too few ranges. */
-bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sonar::kFrontSonars>& out);
 
 /** @brief How to make a map, appended to every map loading error. */
 std::string howToMakeAMap(const std::string& path);
@@ -80,10 +77,9 @@ class QuantizerRos {
   ros::Subscriber sub_;
   ros::Publisher pub_;
   ros::Publisher zone_pub_;  //!< sonar/zone_markers (visualization_msgs/MarkerArray), only while subscribed
-  diagnostic_updater::Updater updater_;
+  NodeDiagnostics diagnostics_;
   double freq_min_ = 0.0, freq_max_ = 0.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> input_rate_;
-  ros::WallTimer diag_timer_;
 
   // Counters: since start and since the last diagnostics report.
   struct Counts {

@@ -33,6 +33,7 @@
 #include "yamabico_rl/ResetRandom.h"
 #include "yamabico_rl/SetScenario.h"
 #include "yamabico_rl/WheelCommand.h"
+#include "yamabico_rl/ros/diagnostics.h"
 #include "yamabico_rl/sim/scenario.h"
 #include "yamabico_rl/sim/world.h"
 
@@ -109,7 +110,7 @@ class SimRos {
   bool motors_enabled_ = true;
   ros::WallTimer physics_timer_, sensor_timer_, camera_timer_, kick_timer_;
   tf2_ros::TransformBroadcaster tf_;
-  diagnostic_updater::Updater diagnostics_;
+  NodeDiagnostics diagnostics_;
 
   sim::WheelLevels cmd_;
   ros::WallTime last_cmd_wall_;
