@@ -31,7 +31,7 @@ install(FILES ${YAMABICO_PYTHON_SOURCES} DESTINATION ${CATKIN_PACKAGE_PYTHON_DES
 if(CATKIN_ENABLE_TESTING)
   # The Python tests run in the venv of ./yamabico python (made on first use: about 2 minutes).
   set(_yamabico_venv ${CMAKE_BINARY_DIR}/python_venv)
-  foreach(t python_env)
+  foreach(t python_env python_sweep)
     catkin_run_tests_target(pytest test_${t} pytest-test_${t}.xml
       COMMAND "/usr/bin/env YAMABICO_BIN=${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION} ${PROJECT_SOURCE_DIR}/scripts/yamabico_venv ${_yamabico_venv} -- -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/unit/test_${t}.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-test_${t}.xml"
       DEPENDENCIES yamabico_python_core yamabico_python_sources yamabico_train yamabico_evaluate yamabico_scenarios)
