@@ -391,6 +391,9 @@ def _run_on_ray(todo, specs, args, out):
     init = {"include_dashboard": False, "logging_level": "ERROR", "log_to_driver": False}
     if args.address:
         init["address"] = args.address
+        # the cluster's workers import yamabico_rl and run the tools from the same paths as here
+        init["runtime_env"] = {"env_vars": {k: os.environ[k] for k in ("PYTHONPATH", "LD_LIBRARY_PATH", "YAMABICO_BIN")
+                                            if k in os.environ}}
     else:
         init["num_cpus"] = args.cpus
         init["object_store_memory"] = 100 * 1024 * 1024  # the trials pass only file names and figures

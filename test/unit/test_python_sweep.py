@@ -6,6 +6,7 @@ import csv
 import json
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -147,3 +148,40 @@ def test_another_grid_in_the_same_dir_is_refused(tmp_path, eval_set):
     grid = write_grid(tmp_path / "grid.yaml", eval_set, {"train.yaml:learning/lambda": "[0.0]"})
     r = sweep(grid, out)
     assert r.returncode == 2 and "another grid" in r.stderr
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_sweep_on_a_ray_cluster(tmp_path, eval_set):
+    """--address: the trials run on a Ray cluster (a head started here, on the loopback address)."""
+    port = free_port()
+    ray = os.path.join(os.path.dirname(sys.executable), "ray")
+    head = subprocess.Popen([ray, "start", "--head", "--block", "--node-ip-address", "127.0.0.1", "--port", str(port),
+                             "--num-cpus", "1", "--include-dashboard", "false", "--disable-usage-stats"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        grid = write_grid(tmp_path / "grid.yaml", eval_set,
+                          {"train.yaml:learning/lambda": "[0.95]", "train.yaml:exploration_steps": "[5000]"})
+        grid.write_text(grid.read_text().replace("seeds: [1, 2]", "seeds: [2]"))
+        r = None
+        for _ in range(60):  # until the head answers
+            r = sweep(grid, tmp_path / "sweep", "--address", f"127.0.0.1:{port}")
+            if r.returncode == 0 or "starting Ray" not in r.stderr or head.poll() is not None:
+                break
+            time.sleep(1)
+        assert r.returncode == 0, r.stderr[-3000:]
+        assert f"starting Ray at 127.0.0.1:{port}" in r.stderr
+        (row,) = rows(tmp_path / "sweep")
+        assert row["status"] == "ok" and row["seed"] == "2"
+    finally:  # this head only, by its process group
+        if head.poll() is None:
+            os.killpg(head.pid, signal.SIGTERM)
+            try:
+                head.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(head.pid, signal.SIGKILL)
+                head.wait()
