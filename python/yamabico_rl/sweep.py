@@ -395,6 +395,8 @@ def _run_on_ray(todo, specs, args, out):
         init["runtime_env"] = {"env_vars": {k: os.environ[k] for k in ("PYTHONPATH", "LD_LIBRARY_PATH", "YAMABICO_BIN")
                                             if k in os.environ}}
     else:
+        # a Ray of its own: without "local", ray.init() joins a cluster already running on this machine
+        init["address"] = "local"
         init["num_cpus"] = args.cpus
         init["object_store_memory"] = 100 * 1024 * 1024  # the trials pass only file names and figures
     log("starting Ray" + (f" at {args.address}" if args.address else f" on {args.cpus} local CPUs"))

@@ -1,6 +1,7 @@
 """./yamabico sweep (python/yamabico_rl/sweep.py) on Ray Tune: a grid of 2 points x 2 seeds at 300 episodes
 each, its results.csv, a sweep killed midway and resumed without rerunning finished trials, a trial rerun
-giving the same row, a failed trial reported while the others go on, and grids that are refused.
+giving the same row, grids that are refused, and on a Ray cluster (--address) a failed trial reported while
+the others go on.
 """
 import csv
 import json
@@ -106,21 +107,6 @@ def test_sweep_kill_resume_and_reproduce(tmp_path, eval_set):
     assert "starting Ray" not in r.stderr
 
 
-def test_a_failed_trial_is_reported_and_the_sweep_goes_on(tmp_path, eval_set):
-    grid = write_grid(tmp_path / "grid.yaml", eval_set,
-                      {"train.yaml:learning/alpha": "[0.2, 7.0]", "train.yaml:exploration_steps": "[5000]"})
-    grid.write_text(grid.read_text().replace("seeds: [1, 2]", "seeds: [3]"))
-    out = tmp_path / "sweep"
-    r = sweep(grid, out)
-    assert r.returncode == 1, r.stderr[-3000:]
-    summary = json.loads(r.stdout.strip().splitlines()[-1])
-    assert summary["ok"] == 1 and summary["failed_trials"] == ["p001_s3"]
-    assert "p001_s3 FAILED" in r.stderr
-    table = {row["trial"]: row for row in rows(out)}
-    assert table["p000_s3"]["status"] == "ok"
-    assert table["p001_s3"]["status"] == "failed" and "alpha" in table["p001_s3"]["error"]
-
-
 @pytest.mark.parametrize("text, message", [
     ("overrides:\n  train.yaml:learning/lambada: [0.1]\n", "has no key learning/lambada"),
     ("overrides:\n  trian.yaml:learning/lambda: [0.1]\n", "there is no trian.yaml"),
@@ -156,27 +142,33 @@ def free_port():
         return s.getsockname()[1]
 
 
-def test_sweep_on_a_ray_cluster(tmp_path, eval_set):
-    """--address: the trials run on a Ray cluster (a head started here, on the loopback address)."""
+def test_on_a_ray_cluster_a_failed_trial_is_reported_and_the_sweep_goes_on(tmp_path, eval_set):
+    """--address: the trials run on a Ray cluster (a head started here, on the loopback address); one of them
+    fails (the trainer refuses alpha 7) and the other still runs."""
     port = free_port()
     ray = os.path.join(os.path.dirname(sys.executable), "ray")
     head = subprocess.Popen([ray, "start", "--head", "--block", "--node-ip-address", "127.0.0.1", "--port", str(port),
-                             "--num-cpus", "1", "--include-dashboard", "false", "--disable-usage-stats"],
+                             "--num-cpus", "2", "--include-dashboard", "false", "--disable-usage-stats"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         grid = write_grid(tmp_path / "grid.yaml", eval_set,
-                          {"train.yaml:learning/lambda": "[0.95]", "train.yaml:exploration_steps": "[5000]"})
-        grid.write_text(grid.read_text().replace("seeds: [1, 2]", "seeds: [2]"))
+                          {"train.yaml:learning/alpha": "[0.2, 7.0]", "train.yaml:exploration_steps": "[5000]"})
+        grid.write_text(grid.read_text().replace("seeds: [1, 2]", "seeds: [3]"))
+        out = tmp_path / "sweep"
         r = None
-        for _ in range(60):  # until the head answers
-            r = sweep(grid, tmp_path / "sweep", "--address", f"127.0.0.1:{port}")
-            if r.returncode == 0 or "starting Ray" not in r.stderr or head.poll() is not None:
+        for _ in range(30):  # until the head answers: a sweep that could not connect prints no summary line
+            r = sweep(grid, out, "--address", f"127.0.0.1:{port}")
+            if r.stdout.strip() or head.poll() is not None:
                 break
-            time.sleep(1)
-        assert r.returncode == 0, r.stderr[-3000:]
+            time.sleep(2)
+        assert r.returncode == 1, r.stderr[-3000:]
         assert f"starting Ray at 127.0.0.1:{port}" in r.stderr
-        (row,) = rows(tmp_path / "sweep")
-        assert row["status"] == "ok" and row["seed"] == "2"
+        summary = json.loads(r.stdout.strip().splitlines()[-1])
+        assert summary["ok"] == 1 and summary["failed_trials"] == ["p001_s3"]
+        assert "p001_s3 FAILED" in r.stderr
+        table = {row["trial"]: row for row in rows(out)}
+        assert table["p000_s3"]["status"] == "ok" and table["p000_s3"]["train_episodes"] == str(EPISODES)
+        assert table["p001_s3"]["status"] == "failed" and "alpha" in table["p001_s3"]["error"]
     finally:  # this head only, by its process group
         if head.poll() is None:
             os.killpg(head.pid, signal.SIGTERM)
