@@ -71,6 +71,7 @@ include(cmake/sim.cmake)
 include(cmake/vision.cmake)
 include(cmake/sonar.cmake)
 include(cmake/learning.cmake)
+include(cmake/python.cmake)
 include(cmake/base.cmake)
 include(cmake/system.cmake)
 
