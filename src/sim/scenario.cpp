@@ -96,8 +96,14 @@ Scenario scenarioFromYaml(const YAML::Node& node, const std::string& where) {
     if (s.obstacle.shape != Obstacle::Shape::None) {
       s.obstacle.x = number(o, "x", where, 0, true);
       s.obstacle.y = number(o, "y", where, 0, true);
-      s.obstacle.theta = number(o, "theta", where, 0, false);
-      if (s.obstacle.shape == Obstacle::Shape::Box) {
+      // A box has a size and a heading, a cylinder a diameter (its heading means nothing: 0, as it is written).
+      const bool box = s.obstacle.shape == Obstacle::Shape::Box;
+      if (o[box ? "diameter" : "size"]) {
+        throw ScenarioError(where + ": a " + shape + " obstacle takes " + (box ? "'size: [w, h]'" : "'diameter'") +
+                            ", not '" + (box ? "diameter" : "size") + "'");
+      }
+      s.obstacle.theta = box ? number(o, "theta", where, 0, false) : 0.0;
+      if (box) {
         const auto size = numbers(o["size"], "obstacle size", 2, where);
         s.obstacle.width = size[0];
         s.obstacle.height = size[1];

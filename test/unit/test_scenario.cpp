@@ -54,6 +54,16 @@ TEST(Scenario, SaveLoadRoundTrip) {
     EXPECT_EQ(back[i].obstacle.shape, v[i].obstacle.shape);
   }
   std::remove(path.c_str());
+  // A cylinder's heading means nothing: it reads as 0, as it is written, so the file reads back the same.
+  const std::string cyl = writeTemp("- robot: [1, 1, 0]\n  target: [2, 2]\n  obstacle: {shape: cylinder, x: 2, y: 1, diameter: 0.3, theta: 1.2}\n");
+  const auto once = loadScenarios(cyl, SimConfig());
+  saveScenarios(cyl, once);
+  const auto twice = loadScenarios(cyl, SimConfig());
+  ASSERT_EQ(twice.size(), 1u);
+  EXPECT_EQ(once[0].obstacle.theta, 0.0);
+  EXPECT_EQ(twice[0].obstacle.theta, once[0].obstacle.theta);
+  EXPECT_EQ(twice[0].obstacle.width, once[0].obstacle.width);
+  std::remove(cyl.c_str());
 }
 
 struct BadCase {
@@ -82,6 +92,11 @@ TEST(Scenario, BadFilesAreRefusedNamingTheScenario) {
       // found by fuzz/fuzz_scenarios: a map as a key escaped as YAML::TypedBadConversion
       {"[{robot: [1.0, 1.5, 0.5], target: [2.5, 0.5], !tslbcae: {\272.2}}]\n", "scenario 0: a key that is not a name"},
       {"- robot: [1, 1, 0]\n  target: [2, 2]\n  [x]: 1\n", "scenario 0: a key that is not a name"},
+      // found by fuzz/fuzz_scenarios: a cylinder's size was accepted and lost in the round trip
+      {"- robot: [1, 1, 0]\n  target: [2, 2]\n  obstacle: {shape: cylinder, x: 2, y: 1, diameter: 0.3, size: [0.3, 0.5]}\n",
+       "a cylinder obstacle takes 'diameter', not 'size'"},
+      {"- robot: [1, 1, 0]\n  target: [2, 2]\n  obstacle: {shape: box, x: 2, y: 1, diameter: 0.3}\n",
+       "a box obstacle takes 'size: [w, h]', not 'diameter'"},
   };
   for (const BadCase& c : cases) {
     const std::string path = writeTemp(c.text);
