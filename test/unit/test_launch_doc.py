@@ -1,5 +1,5 @@
 """docs/LAUNCH.md is what scripts/yamabico_launch_doc.py makes of the launch files, every settable
-argument has a doc, and the README's table of sim.launch names every argument sim.launch has."""
+argument has a doc, and the sim launch table of docs/USAGE.md names every argument sim.launch has."""
 import os
 import re
 import shutil
@@ -37,13 +37,13 @@ def test_every_launch_file_and_argument_is_on_the_page():
     assert "with_policy" not in names and "map_used" not in names  # computed (value=), not settable
 
 
-def test_the_readme_lists_every_sim_launch_argument():
-    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+def test_the_usage_page_lists_every_sim_launch_argument():
+    with open(os.path.join(ROOT, "docs", "USAGE.md"), encoding="utf-8") as f:
         readme = f.read()
     _, sim_args = launch_doc.describe(os.path.join(ROOT, "launch", "sim.launch"))
     for name, _, _ in sim_args:
         assert re.search(r"^\| `%s` \|" % re.escape(name), readme, re.M), \
-            "README's sim.launch table lacks `%s`" % name
+            "docs/USAGE.md's sim.launch table lacks `%s`" % name
 
 
 def test_an_argument_without_doc_is_refused_by_name(tmp_path):
