@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     if (setup.train.workers > setup.train.batchSize()) {
       std::cerr << "train: a batch of " << setup.train.batchSize() << " episode(s) keeps only "
                 << setup.train.batchSize() << " of the " << setup.train.workers
-                << " workers busy; --batch " << setup.train.workers << " or more uses them all (docs/LEARNING.md, \"Both cores\")"
+                << " workers busy; --batch " << setup.train.workers << " or more uses them all (docs/LEARNING_ROUNDS.md, \"Both cores\")"
                 << std::endl;
     }
     const std::string out = args.str("out", "policy");
