@@ -21,7 +21,7 @@ catkin_install_python(PROGRAMS scripts/yamabico_analyze scripts/yamabico_policy_
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES scripts/yamabico_policy_dir.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-foreach(t learning trainer online_agent)
+foreach(t learning trainer online_agent online_agent_inputs)
   yamabico_add_gtest(test_${t} test/unit/test_${t}.cpp yamabico_learning)
 endforeach()
 # A child saving a policy and a map in a loop, SIGKILLed at seeded moments; corrupt files refused.

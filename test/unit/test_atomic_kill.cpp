@@ -1,4 +1,4 @@
-// kill -9 during a save (issue 7, faults): a child process saves a policy directory
+// kill -9 during a save: a child process saves a policy directory
 // (learning::saveTable) and a Kohonen map file (sonar::saveSomMap) in a loop, alternating two
 // contents A and B; the parent SIGKILLs it at seeded random moments (after 0, 1 or 2 whole saves, a
 // seeded fraction of a save's duration into the next). After every kill both load, and each gives
