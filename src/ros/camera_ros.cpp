@@ -43,7 +43,11 @@ std::string secondsText(double s) {
 }  // namespace
 
 CameraRos::CameraRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
-    : nh_(nh), nh_priv_(nh_priv), config_(loadConfig(nh_priv)), it_(nh), updater_(nh, nh_priv) {
+    : nh_(nh),
+      nh_priv_(nh_priv),
+      config_(loadConfig(nh_priv)),
+      it_(nh),
+      diagnostics_(nh, nh_priv, config_.source) {
   camera::FrameSourceOptions o;
   o.source = config_.source;
   o.loop = config_.loop;
@@ -76,15 +80,12 @@ CameraRos::CameraRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   }
   pub_ = it_.advertiseCamera(names::kCameraImage, 1);
 
-  updater_.setHardwareID(config_.source);
   min_rate_ = 0.8 * config_.rate;
   max_rate_ = 1.2 * config_.rate;
   rate_status_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
       diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10), "published rate");
-  updater_.add(*rate_status_);
-  updater_.add("camera", this, &CameraRos::diagnose);
-  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(std::max(0.05, updater_.getPeriod())),
-                                           [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diagnostics_.updater().add(*rate_status_);
+  diagnostics_.updater().add("camera", this, &CameraRos::diagnose);
 
   if (kind_ == camera::SourceKind::Device) reader_ = std::thread(&CameraRos::readDevice, this);
   timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / config_.rate), &CameraRos::onTimer, this);

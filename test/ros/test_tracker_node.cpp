@@ -2,6 +2,7 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <std_srvs/Empty.h>
@@ -19,8 +20,6 @@
 #include "yamabico_rl/common/yaml_params.h"
 #include "yamabico_rl/vision/synthetic_scene.h"
 #include "yamabico_rl/vision/tracker_config.h"
-
-#include <opencv2/core.hpp>
 #include "yamabico_rl/vision/vision_state.h"
 
 using yamabico_rl::TargetObservation;

@@ -33,6 +33,7 @@
 #include <thread>
 
 #include "yamabico_rl/camera/frame_source.h"
+#include "yamabico_rl/ros/diagnostics.h"
 
 namespace yamabico_rl {
 
@@ -99,10 +100,10 @@ class CameraRos {
   image_transport::ImageTransport it_;
   image_transport::CameraPublisher pub_;
   std::unique_ptr<camera_info_manager::CameraInfoManager> info_manager_;
-  diagnostic_updater::Updater updater_;
+  NodeDiagnostics diagnostics_;
   double min_rate_ = 0.0, max_rate_ = 0.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> rate_status_;
-  ros::WallTimer timer_, diagnostics_timer_;
+  ros::WallTimer timer_;
 
   std::thread reader_;
   std::atomic<bool> running_{true};
