@@ -5,7 +5,7 @@
 file(GLOB YAMABICO_VISION_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/vision/*.cpp)
 yamabico_add_core_library(yamabico_vision ${YAMABICO_VISION_SRC} LIBS ${OpenCV_LIBS})
 
-yamabico_add_ros_library(yamabico_tracker_ros src/ros/tracker_ros.cpp LIBS yamabico_vision yamabico_common)
+yamabico_add_ros_library(yamabico_tracker_ros src/ros/tracker_ros.cpp LIBS yamabico_vision yamabico_common yamabico_ros_common)
 yamabico_add_program(target_tracker src/nodes/target_tracker_node.cpp yamabico_tracker_ros)
 
 # highgui: the clickable ROI of `track --calibrate --select` (OpenCV defines a target per module).

@@ -7,6 +7,7 @@
 
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/sim/scenario.h"
+#include "yamabico_rl/vision/vision_state.h"
 
 namespace yamabico_rl {
 
@@ -165,6 +166,37 @@ bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sona
   if (first_sonar < 0 || msg.ranges.size() < static_cast<std::size_t>(first_sonar + sonar::kFrontSonars)) return false;
   for (int i = 0; i < sonar::kFrontSonars; ++i) out[i] = msg.ranges[static_cast<std::size_t>(first_sonar + i)];
   return true;
+}
+
+TargetObservation toObservationMsg(const vision::Detection& d, int state, const std_msgs::Header& header) {
+  TargetObservation m;
+  m.header = header;
+  m.visible = d.visible;
+  m.image_width = static_cast<uint32_t>(d.image_width);
+  m.image_height = static_cast<uint32_t>(d.image_height);
+  m.cx = d.cx;
+  m.cy = d.cy;
+  m.bbox_x = d.bbox.x;
+  m.bbox_y = d.bbox.y;
+  m.bbox_width = d.bbox.width;
+  m.bbox_height = d.bbox.height;
+  m.area = d.area;
+  m.size_height = d.size_height;
+  m.size_measure = d.size_measure;
+  m.cx_norm = d.cx_norm;
+  m.cy_norm = d.cy_norm;
+  m.area_norm = d.area_norm;
+  m.bbox_x_norm = d.bbox_norm.x;
+  m.bbox_y_norm = d.bbox_norm.y;
+  m.bbox_width_norm = d.bbox_norm.width;
+  m.bbox_height_norm = d.bbox_norm.height;
+  m.state = static_cast<uint8_t>(state);
+  m.state_name = vision::stateName(state);
+  if (vision::isSeenState(state)) {
+    m.position = vision::positionName(vision::statePosition(state));
+    m.size = vision::sizeName(vision::stateSize(state));
+  }
+  return m;
 }
 
 learning::VisionInput toVisionInput(const TargetObservation& m) {

@@ -12,6 +12,7 @@
 #include "yamabico_rl/common/atomic_file.h"
 #include "yamabico_rl/common/params.h"
 #include "yamabico_rl/common/yaml_params.h"
+#include "yamabico_rl/ros/conversions.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
@@ -19,37 +20,6 @@
 #include "yamabico_rl/vision/image_input.h"
 
 namespace yamabico_rl {
-
-TargetObservation toObservationMsg(const vision::Detection& d, int state, const std_msgs::Header& header) {
-  TargetObservation m;
-  m.header = header;
-  m.visible = d.visible;
-  m.image_width = static_cast<uint32_t>(d.image_width);
-  m.image_height = static_cast<uint32_t>(d.image_height);
-  m.cx = d.cx;
-  m.cy = d.cy;
-  m.bbox_x = d.bbox.x;
-  m.bbox_y = d.bbox.y;
-  m.bbox_width = d.bbox.width;
-  m.bbox_height = d.bbox.height;
-  m.area = d.area;
-  m.size_height = d.size_height;
-  m.size_measure = d.size_measure;
-  m.cx_norm = d.cx_norm;
-  m.cy_norm = d.cy_norm;
-  m.area_norm = d.area_norm;
-  m.bbox_x_norm = d.bbox_norm.x;
-  m.bbox_y_norm = d.bbox_norm.y;
-  m.bbox_width_norm = d.bbox_norm.width;
-  m.bbox_height_norm = d.bbox_norm.height;
-  m.state = static_cast<uint8_t>(state);
-  m.state_name = vision::stateName(state);
-  if (vision::isSeenState(state)) {
-    m.position = vision::positionName(vision::statePosition(state));
-    m.size = vision::sizeName(vision::stateSize(state));
-  }
-  return m;
-}
 
 // ---------------------------------------------------------------------------------------------------------
 // dynamic_reconfigure <-> core config, by name (the names are the visit() names)
@@ -145,7 +115,7 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
       tracker_(config_),
       state_(config_.state),
       it_(nh),
-      updater_(nh, nh_priv) {
+      diagnostics_(nh, nh_priv, "camera") {
   int queue_size = 5;
   nh_priv_.param("queue_size", queue_size, queue_size);
   nh_priv_.param("min_rate", min_rate_, min_rate_);
@@ -168,14 +138,11 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   nh_priv_.param("save_config_to", save_config_to_, save_config_to_);
   save_srv_ = nh_priv_.advertiseService("save_config", &TrackerRos::saveConfig, this);
 
-  updater_.setHardwareID("camera");
+  // Wall-clock reports (NodeDiagnostics): they go on when /clock stops or jumps back (a restarted simulator).
   rate_status_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
       diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10), "input rate");
-  updater_.add(*rate_status_);
-  updater_.add("tracker", this, &TrackerRos::diagnose);
-  // Wall clock: the reports go on when /clock stops or jumps back (a restarted simulator).
-  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(std::max(0.05, updater_.getPeriod())),
-                                           [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diagnostics_.updater().add(*rate_status_);
+  diagnostics_.updater().add("tracker", this, &TrackerRos::diagnose);
 
   // The server reads the same private parameters (clamped to the same ranges) and calls
   // reconfigure() once with them; later calls come from rqt_reconfigure / set_parameters.

@@ -18,6 +18,7 @@
 #include "yamabico_rl/sim/camera_model.h"
 #include "yamabico_rl/sim/sim_config.h"
 #include "yamabico_rl/sim/types.h"
+#include "yamabico_rl/vision/blob_tracker.h"
 
 namespace yamabico_rl {
 
@@ -49,6 +50,9 @@ SonarState toMsg(const sonar::SonarState& s, const std::array<double, sonar::kFr
 
 /** @brief The 7 front readings [m] of an array, or false when it holds too few ranges. */
 bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sonar::kFrontSonars>& out);
+
+/** @brief The tracker's observation of a detection and its vision state; @p header is the image's. */
+TargetObservation toObservationMsg(const vision::Detection& d, int state, const std_msgs::Header& header);
 
 /** @brief A ROS time as the agent's integer nanoseconds, and back. */
 inline learning::Stamp toStamp(const ros::Time& t) { return static_cast<learning::Stamp>(t.toNSec()); }

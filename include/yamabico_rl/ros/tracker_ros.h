@@ -40,6 +40,8 @@
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/TargetObservation.h"
 #include "yamabico_rl/TrackerConfig.h"
+#include "yamabico_rl/ros/conversions.h"
+#include "yamabico_rl/ros/diagnostics.h"
 #include "yamabico_rl/vision/blob_tracker.h"
 #include "yamabico_rl/vision/tracker_config.h"
 #include "yamabico_rl/vision/vision_state.h"
@@ -49,9 +51,6 @@ namespace yamabico_rl {
 namespace names {
 constexpr const char* kTargetDebugImage = "target/debug_image";  //!< sensor_msgs/Image, bgr8
 }  // namespace names
-
-/** @brief The observation message for a detection and its state (header copied from the image). */
-TargetObservation toObservationMsg(const vision::Detection& d, int state, const std_msgs::Header& header);
 
 /** @brief The core config from a dynamic_reconfigure config, by name; throws ParamError on a name it lacks. */
 vision::TrackerConfig fromReconfigure(const yamabico_rl::TrackerConfig& dr);
@@ -92,10 +91,9 @@ class TrackerRos {
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<ReconfigureServer> reconfigure_server_;
 
-  diagnostic_updater::Updater updater_;
+  NodeDiagnostics diagnostics_;
   double min_rate_ = 1.0, max_rate_ = 100.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> rate_status_;
-  ros::WallTimer diagnostics_timer_;
   cv::Mat debug_image_;
   cv::Mat converted_;  // the last image converted to bgr8 (yuv422, bgra8, ...)
   std::string last_drop_reason_;
