@@ -15,3 +15,6 @@ yamabico_add_gtest(test_frame_source test/unit/test_frame_source.cpp yamabico_ca
 # stopped with the reasons on /diagnostics when the frames stop.
 yamabico_add_rostest_gtest(test_camera_node test/ros/camera.test test/ros/test_camera_node.cpp
                            NEEDS yamabico_camera target_tracker q_policy)
+# The same through robot.launch (its camera on that folder, its base on the emulator's pty).
+yamabico_add_rostest(test/ros/robot_camera.test NEEDS test_camera_node yamabico_camera yamabico_base_node
+                     yamabico_base_emulator yamabico_urdf target_tracker sonar_quantizer q_policy)

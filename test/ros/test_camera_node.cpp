@@ -1,7 +1,8 @@
-// rostest: the camera node end to end (camera.test). Frames from a folder at the rate with their
-// camera_info, tracked; when they stop (the camera killed), q_policy stops the robot and the camera's
-// absence shows in the tracker's and the policy's diagnostics; a folder without loop ends with a
-// WARN; bad sources and parameters stop the node with one message.
+// rostest: the camera node end to end (camera.test; the first two tests also through robot.launch in
+// robot_camera.test). Frames from a folder at the rate with their camera_info, tracked; when they stop
+// (the camera killed), q_policy stops the robot and the camera's absence shows in the tracker's and the
+// policy's diagnostics; a folder without loop ends with a WARN; bad sources and parameters stop the
+// node with one message.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -120,8 +121,10 @@ TEST(CameraNode, WhenTheFramesStopThePolicyStopsTheRobotAndDiagnosticsSayWhy) {
   Diagnostics policy("cam/q_policy"), tracker("cam/target_tracker: tracker");
   ASSERT_TRUE(waitFor([&] { return sonar.getNumSubscribers() > 0 && sw.getNumPublishers() > 0; }, 30.0));
   // Sonar states at 10 Hz (stamped now, as the base driver stamps them): the policy pairs each camera
-  // frame with one and drives.
+  // frame with one and drives. With ~feed_sonar false (robot_camera.test) they come from the base.
+  const bool feed_sonar = ros::NodeHandle("~").param("feed_sonar", true);
   ros::WallTimer feed = nh.createWallTimer(ros::WallDuration(0.1), [&](const ros::WallTimerEvent&) {
+    if (!feed_sonar) return;
     SonarState s;
     s.header.stamp = ros::Time::now();
     s.state = 10;
@@ -129,7 +132,13 @@ TEST(CameraNode, WhenTheFramesStopThePolicyStopsTheRobotAndDiagnosticsSayWhy) {
     s.zone = SonarState::FAR;
     sonar.publish(s);
   });
-  ASSERT_TRUE(waitFor([&] { return cmds.size() >= 5; }, 30.0)) << "q_policy did not drive on the camera's frames";
+  // Driving, not stopping for want of states: a command that moves a wheel.
+  ASSERT_TRUE(waitFor([&] {
+    for (const WheelCommand& c : cmds) {
+      if (c.left != 0 || c.right != 0) return true;
+    }
+    return false;
+  }, 30.0)) << "q_policy did not drive on the camera's frames (" << cmds.size() << " commands, all 0 / 0)";
   ASSERT_TRUE(waitFor([&] { return policy.values.count("deadline: periods stopped") > 0; }, 15.0));
   const double stopped_before = policy.number("deadline: periods stopped");
   // The camera dies (or is unplugged): no more frames.
