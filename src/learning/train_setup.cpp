@@ -6,14 +6,18 @@ namespace yamabico_rl {
 namespace learning {
 
 TrainSetup loadTrainSetup(const std::string& dir, const std::string& train_yaml) {
+  return loadTrainSetup(ConfigSet(dir), train_yaml);
+}
+
+TrainSetup loadTrainSetup(const ConfigSet& configs, const std::string& train_yaml) {
   TrainSetup s;
-  loadYamlParams(dir + "/sim.yaml", s.sim);
+  configs.load("sim.yaml", s.sim);
   s.sim.check();
-  loadYamlParams(dir + "/tracker.yaml", s.tracker);
-  loadYamlParams(dir + "/quantizer.yaml", s.quantizer, /*allow_unknown=*/true);
-  loadYamlParams(dir + "/som.yaml", s.som);
+  configs.load("tracker.yaml", s.tracker);
+  configs.load("quantizer.yaml", s.quantizer, /*allow_unknown=*/true);
+  configs.load("som.yaml", s.som);
   s.som.check();
-  loadYamlParams(train_yaml, s.train);
+  configs.load("train.yaml", s.train, false, train_yaml);
   return s;
 }
 
@@ -46,17 +50,29 @@ TrainSetup trainSetupFromYaml(const std::string& text, const std::string& source
   return s;
 }
 
-PolicyWithSetup loadPolicyWithSetup(const std::string& dir, const std::string& config_dir,
-                                    const PolicyExpectation& expect) {
+namespace {
+PolicyWithSetup loadWithFallback(const std::string& dir, const ConfigSet* fallback, const PolicyExpectation& expect) {
   PolicyWithSetup p;
   p.loaded = loadPolicy(dir, expect);
   if (!p.loaded.config_yaml.empty()) {
     p.setup = trainSetupFromYaml(p.loaded.config_yaml, dir + "/" + kConfigFile);
     p.recorded = true;
-  } else if (!config_dir.empty()) {
-    p.setup = loadTrainSetup(config_dir, config_dir + "/train.yaml");
+  } else if (fallback) {
+    p.setup = loadTrainSetup(*fallback);
   }
   return p;
+}
+}  // namespace
+
+PolicyWithSetup loadPolicyWithSetup(const std::string& dir, const std::string& config_dir,
+                                    const PolicyExpectation& expect) {
+  if (config_dir.empty()) return loadWithFallback(dir, nullptr, expect);
+  const ConfigSet fallback(config_dir);
+  return loadWithFallback(dir, &fallback, expect);
+}
+
+PolicyWithSetup loadPolicyWithSetup(const std::string& dir, const ConfigSet& fallback, const PolicyExpectation& expect) {
+  return loadWithFallback(dir, &fallback, expect);
 }
 
 }  // namespace learning

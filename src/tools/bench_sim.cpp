@@ -14,8 +14,9 @@
 using namespace yamabico_rl;
 
 static const char* kUsage =
-    "usage: yamabico bench sim [--seconds S] [--config SIM_YAML]\n"
-    "  prints {no_camera_steps_per_s, camera_160x120_steps_per_s, camera_640x480_steps_per_s, ...}\n";
+    "usage: yamabico bench sim [--seconds S] [--config SIM_YAML] [--config-dir DIR] [--profile P]\n"
+    "  prints {no_camera_steps_per_s, camera_160x120_steps_per_s, camera_640x480_steps_per_s, ...}\n"
+    YAMABICO_CONFIG_SET_USAGE;
 
 namespace {
 
@@ -58,7 +59,7 @@ double stepsPerSecond(sim::SimConfig config, int width, int height, double secon
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"seconds", "config"});
+    const cli::Args args(argc, argv, {"seconds", "config", "config-dir", "profile"});
     const double seconds = args.number("seconds", 2.0);
     if (!(seconds > 0 && seconds < 3600)) throw cli::UsageError("--seconds must be in (0, 3600)");
     const sim::SimConfig config = cli::loadSimConfig(args);

@@ -101,18 +101,19 @@ nlohmann::json benchSet(const std::vector<cv::Mat>& frames, const TrackerConfig&
 
 static const char* kUsage =
     "usage: yamabico bench tracker [--frames N] [--rounds R] [--seed S] [--noise SIGMA] [--source sim|synthetic]\n"
-    "                              [--config TRACKER_YAML] [--sim-config SIM_YAML]\n"
+    "                              [--config TRACKER_YAML] [--sim-config SIM_YAML] [--config-dir DIR] [--profile P]\n"
     "  --frames N     distinct random frames per resolution (default 300)\n"
     "  --rounds R     timed rounds per tracker, alternating; the median counts (default 7)\n"
     "  --seed S       seed of the scenes and the noise (default 1)\n"
     "  --noise SIGMA  Gaussian noise of the second, noisy set of frames; 0 skips it (default 8)\n"
     "  --source S     sim: simulator renderings (default); synthetic: the tracker's synthetic scenes\n"
     "  --config FILE  tracker parameters (default config/tracker.yaml)\n"
-    "  --sim-config FILE  simulator parameters for --source sim (default config/sim.yaml)\n";
+    "  --sim-config FILE  simulator parameters for --source sim (default config/sim.yaml)\n"
+    YAMABICO_CONFIG_SET_USAGE;
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"frames", "rounds", "seed", "noise", "config", "source", "sim-config"});
+    const cli::Args args(argc, argv, {"frames", "rounds", "seed", "noise", "config", "source", "sim-config", "config-dir", "profile"});
     const std::string source = args.str("source", "sim");
     if (source != "sim" && source != "synthetic") throw cli::UsageError("--source takes sim or synthetic");
     struct {
@@ -126,7 +127,8 @@ int main(int argc, char** argv) {
     }
     cv::setNumThreads(1);  // one core: OpenCV must not spread cvtColor / inRange / labelling over threads
     TrackerConfig config;
-    yamabico_rl::loadYamlParams(args.str("config", yamabico_rl::cli::configPath("tracker.yaml")), config);
+    const yamabico_rl::ConfigSet configs = yamabico_rl::cli::configSet(args);
+    configs.load("tracker.yaml", config, false, args.str("config"));
     config.check();
 
     std::mt19937_64 rng(opt.seed);
@@ -134,7 +136,7 @@ int main(int argc, char** argv) {
     std::vector<sim::Scenario> scenarios;
     sim::SimConfig sim_config;
     if (source == "sim") {
-      loadYamlParams(args.str("sim-config", cli::configPath("sim.yaml")), sim_config);
+      configs.load("sim.yaml", sim_config, false, args.str("sim-config"));
       sim_config.check();
       sim::ScenarioGenerator gen(sim_config, opt.seed);
       std::uniform_real_distribution<double> distance(0.5, 3.0);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "yamabico_rl/common/config_profile.h"
 #include "yamabico_rl/common/yaml_params.h"
 #include "yamabico_rl/sim/sim_config.h"
 
@@ -96,10 +97,27 @@ inline std::string shareDir() {
 /** @brief A config file of the package: `name` under share/yamabico_rl/config. */
 inline std::string configPath(const std::string& name) { return shareDir() + "/config/" + name; }
 
-/** @brief The simulator config from --config FILE (default config/sim.yaml), checked. */
+/** The usage lines of the two options configSet() reads (a literal, to be joined to a tool's usage text). */
+#define YAMABICO_CONFIG_SET_USAGE                                                          \
+  "  --config-dir DIR  the config directory (default: the package's config/)\n"            \
+  "  --profile P[,Q]   lay the profile(s) DIR/profiles/P/ over its files (docs/PAPER.md;\n" \
+  "                    config/profiles/: paper, onestep)\n"
+
+/**
+ * @brief The configuration of --config-dir DIR (default: the package's config/) with the profiles of
+ * --profile P[,Q...] laid over it (common/config_profile.h).
+ */
+inline ConfigSet configSet(const Args& args) {
+  return ConfigSet(args.str("config-dir", shareDir() + "/config"), args.str("profile"));
+}
+
+/**
+ * @brief The simulator config: --config FILE (default: sim.yaml of the config directory) and the profiles'
+ * sim.yaml over it, checked.
+ */
 inline sim::SimConfig loadSimConfig(const Args& args) {
   sim::SimConfig c;
-  loadYamlParams(args.str("config", configPath("sim.yaml")), c);
+  configSet(args).load("sim.yaml", c, false, args.str("config"));
   c.check();
   return c;
 }

@@ -39,11 +39,13 @@ using nlohmann::json;
 static const char* kUsage =
     "usage: yamabico bench vision_accuracy [--scenarios N] [--seed S] [--noise SIGMA] [--width W --height H]\n"
     "                                      [--config SIM_YAML] [--tracker TRACKER_YAML] [--show K]\n"
+    "                                      [--config-dir DIR] [--profile P]\n"
     "  --scenarios N  random scenarios (default 10000)\n"
     "  --seed S       seed of the scenario generator (default 1)\n"
     "  --noise SIGMA  camera pixel noise (default: the sim config's camera/noise_stddev)\n"
     "  --width/--height  camera resolution (default: the sim config's)\n"
-    "  --show K       list at most K disagreements (default 20)\n";
+    "  --show K       list at most K disagreements (default 20)\n"
+    YAMABICO_CONFIG_SET_USAGE;
 
 namespace {
 
@@ -244,7 +246,7 @@ double thresholdMargin(const vision::VisionStateConfig& c, const Truth& t, int t
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"scenarios", "seed", "noise", "width", "height", "config", "tracker", "show"});
+    const cli::Args args(argc, argv, {"scenarios", "seed", "noise", "width", "height", "config", "tracker", "show", "config-dir", "profile"});
     sim::SimConfig cfg = cli::loadSimConfig(args);
     if (args.has("noise")) cfg.camera.noise_stddev = args.number("noise", 0);
     if (args.has("width")) cfg.camera.width = static_cast<int>(args.integer("width", cfg.camera.width));
@@ -255,7 +257,7 @@ int main(int argc, char** argv) {
     const long long show = args.integer("show", 20);
     if (n < 1) throw cli::UsageError("--scenarios must be >= 1");
     vision::TrackerConfig tcfg;
-    loadYamlParams(args.str("tracker", cli::configPath("tracker.yaml")), tcfg);
+    cli::configSet(args).load("tracker.yaml", tcfg, false, args.str("tracker"));
     tcfg.check();
 
     sim::CameraModel cam(cfg.camera, cfg.field);

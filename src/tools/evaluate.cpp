@@ -48,11 +48,16 @@ struct Tally {
 
 static const char* kUsage =
     "usage: yamabico evaluate --scenarios FILE [--policy DIR] [--controller learned|baseline]\n"
-    "                         [--temperature T] [--seed S] [--config-dir DIR] [--verbose] [--trace]\n"
+    "                         [--temperature T] [--seed S] [--config-dir DIR] [--profile P]\n"
+    "                         [--sim-config SIM_YAML] [--verbose] [--trace]\n"
     "  learned (default): the policy's table, greedy (T = 0, the default) or Boltzmann sampling at T;\n"
     "  the simulator and perception are configured as the policy was trained.\n"
     "  baseline: the hand-written controller (learning/baseline.h) under the package's configs, or those\n"
     "  of --config-dir (sim.yaml, tracker.yaml, quantizer.yaml, som.yaml, train.yaml).\n"
+    "  --profile P[,Q]: lay DIR/profiles/P/ over those configs; a learned policy then runs in their\n"
+    "  simulator (sim.yaml with P's overlay) instead of the one it was trained in.\n"
+    "  --sim-config FILE: run in this simulator (with the profiles' sim.yaml over it) instead, the\n"
+    "  perception staying the policy's (a policy learned under one sonar executed under another).\n"
     "  by_kind: the rates per kind of scenario: clear (the obstacle not between robot and target),\n"
     "  between_visible (between, part of the target in line of sight from the start), between_hidden.\n"
     "  between_by_shape: the same rates of the scenarios with the obstacle between, per obstacle shape.\n"
@@ -63,25 +68,35 @@ static const char* kUsage =
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"scenarios", "policy", "controller", "temperature", "seed", "config-dir"}, {"verbose", "trace"});
+    const cli::Args args(argc, argv, {"scenarios", "policy", "controller", "temperature", "seed", "config-dir", "profile", "sim-config"}, {"verbose", "trace"});
     if (!args.has("scenarios")) throw cli::UsageError("--scenarios FILE is required");
     const std::string kind = args.str("controller", "learned");
     if (kind != "learned" && kind != "baseline") throw cli::UsageError("--controller is learned or baseline");
     const double temperature = args.number("temperature", 0.0);
     if (temperature < 0) throw cli::UsageError("--temperature must not be negative");
-    const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
+    const ConfigSet configs = cli::configSet(args);
     const std::string policy_dir = args.str("policy", kind == "learned" ? cli::shareDir() + "/config/policies/default" : "");
 
     // The policy with the configuration it was trained under (the simulator and perception it expects).
     learning::TrainSetup setup;
     std::unique_ptr<learning::Policy> policy;
     if (!policy_dir.empty()) {
-      learning::PolicyWithSetup p = learning::loadPolicyWithSetup(policy_dir, config_dir, {vision::kNumVisionStates, 0});
+      learning::PolicyWithSetup p = learning::loadPolicyWithSetup(policy_dir, configs, {vision::kNumVisionStates, 0});
       setup = p.setup;
       policy = std::move(p.loaded.policy);
     } else {
-      setup = learning::loadTrainSetup(config_dir, config_dir + "/train.yaml");
+      setup = learning::loadTrainSetup(configs);
     }
+    // Another simulator than the policy's own: --sim-config, or the profiles' (the perception stays).
+    std::string simulator = policy ? "recorded" : configs.path("sim.yaml");
+    if (args.has("sim-config") || (policy && !configs.profiles().empty())) {
+      sim::SimConfig sim_config;
+      configs.load("sim.yaml", sim_config, false, args.str("sim-config"));
+      sim_config.check();
+      setup.sim = sim_config;
+      simulator = args.str("sim-config", configs.path("sim.yaml"));
+    }
+    if (!configs.profiles().empty()) simulator += " + profile " + configs.profiles();
     const sonar::KohonenMap map = policy ? policy->map() : sonar::KohonenMap(setup.som.grid);
     learning::Perception perception(setup.tracker, sonar::SonarQuantizer(map, setup.quantizer));
     const auto scenarios = sim::loadScenarios(args.str("scenarios"), setup.sim);
@@ -136,6 +151,7 @@ int main(int argc, char** argv) {
     j["between_by_shape"] = nlohmann::json::object();
     for (const auto& kv : between_by_shape) j["between_by_shape"][kv.first] = kv.second.json();
     if (policy) j["policy"] = policy_dir;
+    j["simulator"] = simulator;
     std::cout << j.dump() << "\n";
     return 0;
   });

@@ -15,11 +15,13 @@ using namespace yamabico_rl;
 
 static const char* kUsage =
     "usage: yamabico explore --steps N --seed S --out FILE.csv [--config SIM_YAML] [--front 7]\n"
-    "  random exploration; one CSV row per control period: the front sonar ranges d0..d6 [m]\n";
+    "                        [--config-dir DIR] [--profile P]\n"
+    "  random exploration; one CSV row per control period: the front sonar ranges d0..d6 [m]\n"
+    YAMABICO_CONFIG_SET_USAGE;
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"steps", "seed", "out", "config", "front"});
+    const cli::Args args(argc, argv, {"steps", "seed", "out", "config", "front", "config-dir", "profile"});
     if (!args.has("steps") || !args.has("out")) throw cli::UsageError("--steps and --out are required");
     const long long steps = args.integer("steps", 0);
     if (steps < 1 || steps > 100000000) throw cli::UsageError("--steps must be in [1, 100000000]");
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
     if (front < 1 || front > config.sonar.count) throw cli::UsageError("--front must be in [1, sonar count]");
 
     sonar::QuantizerConfig quantizer;
-    loadYamlParams(cli::configPath("quantizer.yaml"), quantizer, /*allow_unknown=*/true);
+    cli::configSet(args).load("quantizer.yaml", quantizer, /*allow_unknown=*/true);
     const auto t0 = std::chrono::steady_clock::now();
     sim::World world(config);
     sim::ScenarioGenerator scenarios(config, static_cast<uint64_t>(seed));

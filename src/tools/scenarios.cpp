@@ -5,14 +5,16 @@
 using namespace yamabico_rl;
 
 static const char* kUsage =
-    "usage: yamabico scenarios --count N --seed S --out FILE [--config SIM_YAML] [--verbose]\n"
+    "usage: yamabico scenarios --count N --seed S --out FILE [--config SIM_YAML] [--config-dir DIR]\n"
+    "                          [--profile P] [--verbose]\n"
     "  random scenarios from the generator of the sim config (scenarios/* keys), in the scenario file format;\n"
     "  --verbose: one JSON line per scenario (its kind as evaluate's by_kind, obstacle between, in the path,\n"
-    "  visible share of the target)\n";
+    "  visible share of the target)\n"
+    YAMABICO_CONFIG_SET_USAGE;
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"count", "seed", "out", "config"}, {"verbose"});
+    const cli::Args args(argc, argv, {"count", "seed", "out", "config", "config-dir", "profile"}, {"verbose"});
     if (!args.has("count") || !args.has("out")) throw cli::UsageError("--count and --out are required");
     const long long count = args.integer("count", 0);
     if (count < 1 || count > 10000000) throw cli::UsageError("--count must be in [1, 10000000]");

@@ -29,17 +29,19 @@ std::array<double, sonar::kFrontSonars> ranges(const std::vector<sim::SonarReadi
 
 static const char* kUsage =
     "usage: yamabico scene --scenarios FILE [--out DIR] [--noise 0|1] [--config SIM_YAML] [--map MAP]\n"
+    "                      [--config-dir DIR] [--profile P]\n"
     "  --scenarios FILE  scenario YAML (see README, Scenario files)\n"
     "  --out DIR         also write the camera image of scenario i as DIR/scene_<i>.png\n"
     "  --noise 0|1       0: noise-free sensors; 1: the noise configured in the sim config (default 1)\n"
     "  --map MAP         Kohonen map for sonar_state (default: the shipped policy's map, else\n"
     "                    config/maps/default_12x8.map)\n"
     "  each line: robot, sonar (12 readings), vision (the tracker on the camera image, config/tracker.yaml)\n"
-    "  and sonar_state (the quantizer, config/quantizer.yaml)\n";
+    "  and sonar_state (the quantizer, config/quantizer.yaml)\n"
+    YAMABICO_CONFIG_SET_USAGE;
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"scenarios", "out", "noise", "config", "map"});
+    const cli::Args args(argc, argv, {"scenarios", "out", "noise", "config", "map", "config-dir", "profile"});
     if (!args.has("scenarios")) throw cli::UsageError("--scenarios FILE is required");
     sim::SimConfig config = cli::loadSimConfig(args);
     const long long noise = args.integer("noise", 1);
@@ -56,11 +58,13 @@ int main(int argc, char** argv) {
       if (stat(out.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw std::runtime_error("cannot create directory '" + out + "'");
     }
     const auto scenarios = sim::loadScenarios(args.str("scenarios"), config);
+    const ConfigSet configs = cli::configSet(args);
     vision::TrackerConfig tracker_config;
-    loadYamlParams(cli::configPath("tracker.yaml"), tracker_config);
+    configs.load("tracker.yaml", tracker_config);
+    tracker_config.check();
     vision::BlobTracker tracker(tracker_config);
     sonar::QuantizerConfig quantizer_config;
-    loadYamlParams(cli::configPath("quantizer.yaml"), quantizer_config, /*allow_unknown=*/true);
+    configs.load("quantizer.yaml", quantizer_config, /*allow_unknown=*/true);
     std::unique_ptr<sonar::SonarQuantizer> quantizer;
     if (args.has("map")) {
       quantizer = std::make_unique<sonar::SonarQuantizer>(sonar::loadSomMap(args.str("map")), quantizer_config);

@@ -15,21 +15,22 @@ using namespace yamabico_rl;
 
 static const char* kUsage =
     "usage: yamabico train [--seed S] [--out DIR] [--config TRAIN_YAML] [--workers W] [--batch B]\n"
-    "                      [--max-seconds S] [--max-episodes N] [--config-dir DIR]\n"
+    "                      [--max-seconds S] [--max-episodes N] [--config-dir DIR] [--profile P]\n"
     "  --out DIR         policy directory to write (default: policy)\n"
     "  --workers W       threads running a batch's episodes (the table does not depend on W)\n"
     "  --batch B         episodes per batch on a frozen table (0: W; 1: every decision updates at once)\n"
     "  --config FILE     trainer parameters (default: config/train.yaml)\n"
-    "  --config-dir DIR  where sim.yaml, tracker.yaml, quantizer.yaml, som.yaml are read (default: the package's)\n";
+    "  --config-dir DIR  where sim.yaml, tracker.yaml, quantizer.yaml, som.yaml are read (default: the package's)\n"
+    "  --profile P[,Q]   lay DIR/profiles/P/ over those files and train.yaml (paper: the paper's simulation;\n"
+    "                    onestep: the paper's learning rule; docs/PAPER.md)\n";
 
 static volatile bool g_stop = false;
 static void onSignal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"seed", "out", "config", "workers", "batch", "max-seconds", "max-episodes", "config-dir"});
-    const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
-    learning::TrainSetup setup = learning::loadTrainSetup(config_dir, args.str("config", config_dir + "/train.yaml"));
+    const cli::Args args(argc, argv, {"seed", "out", "config", "workers", "batch", "max-seconds", "max-episodes", "config-dir", "profile"});
+    learning::TrainSetup setup = learning::loadTrainSetup(cli::configSet(args), args.str("config"));
     if (args.has("seed")) setup.train.seed = static_cast<int>(args.integer("seed", 1));
     if (args.has("workers")) setup.train.workers = static_cast<int>(args.integer("workers", 1));
     if (args.has("batch")) setup.train.batch = static_cast<int>(args.integer("batch", 0));

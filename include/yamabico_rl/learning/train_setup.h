@@ -6,6 +6,7 @@
  */
 #include <string>
 
+#include "yamabico_rl/common/config_profile.h"
 #include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/trainer.h"
 
@@ -17,6 +18,12 @@ namespace learning {
  * `config_dir`, and the trainer's own parameters from `train_yaml`; all checked.
  */
 TrainSetup loadTrainSetup(const std::string& config_dir, const std::string& train_yaml);
+
+/**
+ * @brief The same from a config set: each file with the overlays of its profiles (config_profile.h); the
+ * trainer's parameters from @p train_yaml (empty: the set's train.yaml), then the profiles' train.yaml.
+ */
+TrainSetup loadTrainSetup(const ConfigSet& configs, const std::string& train_yaml = "");
 
 /** @brief The whole setup as YAML text, one section per config. */
 std::string trainSetupToYaml(TrainSetup setup);
@@ -37,6 +44,9 @@ struct PolicyWithSetup {
  * or the built-in defaults when @p config_dir is empty. Throws PolicyError or ParamError.
  */
 PolicyWithSetup loadPolicyWithSetup(const std::string& dir, const std::string& config_dir,
+                                    const PolicyExpectation& expect = {});
+/** @brief The same with the config set @p fallback (its files and profiles) for a policy without a record. */
+PolicyWithSetup loadPolicyWithSetup(const std::string& dir, const ConfigSet& fallback,
                                     const PolicyExpectation& expect = {});
 
 }  // namespace learning
