@@ -13,7 +13,7 @@ foreach(tool train evaluate)
   yamabico_install_programs(yamabico_${tool})
 endforeach()
 
-foreach(t learning trainer online_agent)
+foreach(t learning trainer online_agent config_profile)
   yamabico_add_gtest(test_${t} test/unit/test_${t}.cpp yamabico_learning)
   if(TARGET test_${t})
     target_compile_definitions(test_${t} PRIVATE YAMABICO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,7 +11,7 @@ install(TARGETS yamabico_common yamabico_sim_core
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-foreach(t world sonar_model camera_model scenario sim_config)
+foreach(t world sonar_model sonar_echoes camera_model scenario sim_config)
   if(EXISTS ${PROJECT_SOURCE_DIR}/test/unit/test_${t}.cpp)
     yamabico_add_gtest(test_${t} test/unit/test_${t}.cpp yamabico_sim_core)
   endif()

@@ -38,9 +38,18 @@ sonar:
   max_range: 2.5              # [m] reading without echo (paper: 250 cm)
   fov_deg: 30.0               # [deg] cone angle (paper: roughly 30 deg)
   rays: 7                     # rays sampling each cone
-  max_incidence_deg: 20.0     # [deg] beyond this incidence the echo is reflected away (paper: 20 deg)
-  corner_echo_range: 0.0      # [m] > 0: corners (the box's, the field's) in a cone echo from any direction up to
-                              # this range, as real edges do (Kuc and Siegel 1987); 0: planes only (docs/LEARNING.md)
+  # What a transducer hears (Kuc and Siegel 1987; Bozma and Kuc 1991; docs/PAPER.md). A reading is the range of
+  # the nearest echo of any kind; `./yamabico scene` names the kind of each.
+  max_incidence_deg: 20.0     # [deg] faces (walls, box sides, cylinders): a ray echoes only within this angle of
+                              # the surface normal; beyond, the echo is reflected away (paper: accurate < 20 deg)
+  corner_echo_range: 2.5      # [m] concave corners (the field's, two walls meeting in front of the sonar): a
+                              # retro-reflector, it returns the pulse from any direction inside it, as strongly as a
+                              # normal face (strength 1): heard in the cone, in line of sight, up to this range
+                              # (2.5 = max_range: as far as a face); 0: off
+  edge_echo_range: 1.0        # [m] convex edges (a box's four vertical edges): diffraction returns a weak echo
+                              # from any direction around the edge, about 0.4 of a normal face's amplitude; a
+                              # threshold that hears a face out to max_range hears it out to 0.4 x 2.5 m: heard in
+                              # the cone, in line of sight, up to this range; 0: off
   noise_stddev: 0.0           # [m] Gaussian noise on echoes; 0 = off
   dropout_prob: 0.0           # [-] probability that a reading is lost (reads max_range)
 

@@ -42,6 +42,20 @@ TrainSetup trainSetupFromYaml(const std::string& text, const std::string& source
     throw ParamError(source + ": " + e.what());
   }
   TrainSetup s;
+  // A record without sonar/edge_echo_range was saved before convex edges and concave corners had keys of
+  // their own: its corner_echo_range then gave the box's corners (the edges) their echo as well.
+  const YAML::Node sonar = root["sim"] ? root["sim"]["sonar"] : YAML::Node();
+  if (sonar && sonar.IsMap() && !sonar["edge_echo_range"]) {
+    s.sim.sonar.corner_echo_range = 0.0;
+    s.sim.sonar.edge_echo_range = 0.0;
+    if (sonar["corner_echo_range"]) {
+      try {
+        s.sim.sonar.edge_echo_range = sonar["corner_echo_range"].as<double>();
+      } catch (const YAML::Exception&) {
+        // the reader below names the bad value
+      }
+    }
+  }
   readYamlParams(root["sim"], s.sim, source + " [sim]");
   readYamlParams(root["tracker"], s.tracker, source + " [tracker]");
   readYamlParams(root["quantizer"], s.quantizer, source + " [quantizer]");

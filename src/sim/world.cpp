@@ -47,6 +47,16 @@ double clampAbs(double v, double bound) { return std::max(-bound, std::min(bound
 
 }  // namespace
 
+const char* echoName(Echo e) {
+  switch (e) {
+    case Echo::Face: return "face";
+    case Echo::Corner: return "corner";
+    case Echo::Edge: return "edge";
+    case Echo::None: break;
+  }
+  return "none";
+}
+
 World::World(const SimConfig& config) : config_(config), camera_(config.camera, config.field), noise_rng_(config.seed) {
   config_.check();
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));  // seen from above: no gravity in the plane
@@ -131,12 +141,13 @@ void World::reset(const Scenario& scenario) {
   robot_->CreateFixture(&rfd);
 
   corners_.clear();
+  edges_.clear();
   if (config_.sonar.corner_echo_range > 0.0) {
     const double f = config_.field.size;
     corners_ = {{0.0, 0.0}, {f, 0.0}, {0.0, f}, {f, f}};
-    if (scenario.obstacle.shape == Obstacle::Shape::Box) {
-      for (const auto& c : boxCorners(scenario.obstacle)) corners_.emplace_back(c[0], c[1]);
-    }
+  }
+  if (config_.sonar.edge_echo_range > 0.0 && scenario.obstacle.shape == Obstacle::Shape::Box) {
+    for (const auto& c : boxCorners(scenario.obstacle)) edges_.emplace_back(c[0], c[1]);
   }
 
   wheel_left_ = wheel_right_ = 0.0;
@@ -234,6 +245,7 @@ void World::castSonar(int index, const Pose2D& robot, SonarReading& r) const {
   r.pose = Pose2D{robot.x + sc.ring_radius * std::cos(heading), robot.y + sc.ring_radius * std::sin(heading),
                   wrapAngle(heading)};
   double best = sc.max_range;
+  Echo echo = Echo::None;
   const b2Vec2 origin(static_cast<float>(r.pose.x), static_cast<float>(r.pose.y));
   for (double offset : ray_offsets_) {
     const double a = heading + offset;
@@ -245,21 +257,31 @@ void World::castSonar(int index, const Pose2D& robot, SonarReading& r) const {
     // Specular reflection: beyond max_incidence from the surface normal the echo misses the transducer.
     const double cos_incidence = -(dx * hit.normal.x + dy * hit.normal.y);
     if (cos_incidence < cos_max_incidence_) continue;
-    best = std::min(best, static_cast<double>(hit.fraction) * sc.max_range);
+    const double d = static_cast<double>(hit.fraction) * sc.max_range;
+    if (d < best) {
+      best = d;
+      echo = Echo::Face;
+    }
   }
-  // Corners echo from any direction within the cone, up to corner_echo_range, when nothing is in front.
+  // Corners and edges echo from any direction, when inside the cone, in line of sight and within their range.
   const double half_fov = deg2rad(sc.fov_deg) / 2;
-  for (const auto& c : corners_) {
-    const double cx = c.first - r.pose.x, cy = c.second - r.pose.y;
-    const double d = std::hypot(cx, cy);
-    if (d >= best || d > sc.corner_echo_range || d < 1e-6) continue;
-    if (std::fabs(wrapAngle(std::atan2(cy, cx) - heading)) > half_fov) continue;
-    NearestHit hit(robot_);
-    world_->RayCast(&hit, origin, b2Vec2(static_cast<float>(c.first), static_cast<float>(c.second)));
-    if (hit.hit && hit.fraction * d < d - kCornerTolerance) continue;  // something else in front of it
-    best = d;
-  }
+  auto points = [&](const std::vector<std::pair<double, double>>& at, double range, Echo kind) {
+    for (const auto& c : at) {
+      const double cx = c.first - r.pose.x, cy = c.second - r.pose.y;
+      const double d = std::hypot(cx, cy);
+      if (d >= best || d > range || d < 1e-6) continue;
+      if (std::fabs(wrapAngle(std::atan2(cy, cx) - heading)) > half_fov) continue;
+      NearestHit hit(robot_);
+      world_->RayCast(&hit, origin, b2Vec2(static_cast<float>(c.first), static_cast<float>(c.second)));
+      if (hit.hit && hit.fraction * d < d - kCornerTolerance) continue;  // something else in front of it
+      best = d;
+      echo = kind;
+    }
+  };
+  points(corners_, sc.corner_echo_range, Echo::Corner);
+  points(edges_, sc.edge_echo_range, Echo::Edge);
   r.range = std::max(sc.min_range, best);
+  r.echo = echo;
 }
 
 void World::sonarExact(std::vector<SonarReading>& out) const {
@@ -277,6 +299,7 @@ void World::sonar(std::vector<SonarReading>& out) {
   for (SonarReading& r : out) {
     if (sc.dropout_prob > 0.0 && uniform(noise_rng_) < sc.dropout_prob) {
       r.range = sc.max_range;
+      r.echo = Echo::None;
       continue;
     }
     if (sc.noise_stddev > 0.0 && r.range < sc.max_range) {

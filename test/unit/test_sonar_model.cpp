@@ -90,9 +90,9 @@ TEST(Sonar, SeesTheCylindricalTargetAtAnyIncidence) {
   EXPECT_NEAR(r[3].range, 0.6, 0.01);
 }
 
-TEST(Sonar, ABoxCornerOnIsSilentUnlessCornersEcho) {
+TEST(Sonar, ABoxCornerOnIsSilentUnlessEdgesEcho) {
   // A 0.3 m box turned 45 deg, a corner towards the robot: every ray of the front cone meets a face
-  // 30-60 deg off its normal, so the faces reflect it away; only the corner can echo.
+  // 30-60 deg off its normal, so the faces reflect it away; only the box's vertical edge can echo.
   Scenario s = facing(1.0, 1.5, 0.0);
   s.obstacle.shape = Obstacle::Shape::Box;
   s.obstacle.x = 1.8;
@@ -101,14 +101,16 @@ TEST(Sonar, ABoxCornerOnIsSilentUnlessCornersEcho) {
   s.obstacle.theta = deg2rad(45.0);
   const double corner = 1.8 - 0.15 * std::sqrt(2.0) - 1.2;  // the near corner from sonar 3's transducer
   SimConfig c;
-  EXPECT_DOUBLE_EQ(readings(c, s)[3].range, c.sonar.max_range);  // the default: planes only
-  c.sonar.corner_echo_range = 1.0;
+  c.sonar.edge_echo_range = 0.0;
+  EXPECT_DOUBLE_EQ(readings(c, s)[3].range, c.sonar.max_range);  // faces only
+  c.sonar.edge_echo_range = 1.0;
   const std::vector<SonarReading> r = readings(c, s);
   EXPECT_NEAR(r[3].range, corner, 1e-3);
+  EXPECT_EQ(r[3].echo, Echo::Edge);
   // the corner is about 45 deg off the axes of sonars 2 and 4 (15 deg half-cones): they do not hear it
   EXPECT_GT(r[2].range, corner + 0.1);
   EXPECT_GT(r[4].range, corner + 0.1);
-  c.sonar.corner_echo_range = corner - 0.05;  // a corner beyond the range stays silent
+  c.sonar.edge_echo_range = corner - 0.05;  // an edge beyond the range stays silent
   EXPECT_DOUBLE_EQ(readings(c, s)[3].range, c.sonar.max_range);
 }
 

@@ -13,3 +13,4 @@ sonar:
   # every face echoing, a ray reads the nearest surface it meets, and the corner and edge echoes of the
   # realistic sonar are off.
   corner_echo_range: 0.0
+  edge_echo_range: 0.0

@@ -67,7 +67,16 @@ struct SonarConfig {
   double fov_deg = 30.0;         //!< [deg] full cone angle (paper: about 30 deg)
   int rays = 7;                  //!< rays sampling each cone
   double max_incidence_deg = 20; //!< [deg] beyond this incidence a ray is reflected away (paper: 20 deg)
-  double corner_echo_range = 0;  //!< [m] > 0: corners (box edges, field corners) in the cone echo up to this range
+  /**
+   * [m] concave corners (the field's: two faces meeting in front of the sonar) in the cone echo from any
+   * direction inside them up to this range, as strongly as a normal face (a retro-reflector); 0: off
+   */
+  double corner_echo_range = 2.5;
+  /**
+   * [m] convex edges (a box's vertical edges) in the cone echo from any direction around them up to this
+   * range: diffraction, weaker than a face (about 0.4 of its amplitude); 0: off
+   */
+  double edge_echo_range = 1.0;
   double noise_stddev = 0.0;     //!< [m] Gaussian noise on each reading (seeded); 0 = off
   double dropout_prob = 0.0;     //!< [-] probability that a reading is lost (reads max_range)
 
@@ -83,7 +92,8 @@ struct SonarConfig {
     v("sonar/fov_deg", fov_deg, 0.0, 180.0, "[deg] cone angle");
     v("sonar/rays", rays, 1, 64, "rays per cone");
     v("sonar/max_incidence_deg", max_incidence_deg, 0.0, 90.0, "[deg] specular reflection limit");
-    v("sonar/corner_echo_range", corner_echo_range, 0.0, 50.0, "[m] corner echoes up to this range (0: off)");
+    v("sonar/corner_echo_range", corner_echo_range, 0.0, 50.0, "[m] concave corner echoes up to this range (0: off)");
+    v("sonar/edge_echo_range", edge_echo_range, 0.0, 50.0, "[m] convex edge echoes up to this range (0: off)");
     v("sonar/noise_stddev", noise_stddev, 0.0, 10.0, "[m] Gaussian noise");
     v("sonar/dropout_prob", dropout_prob, 0.0, 1.0, "[-] dropout probability");
   }

@@ -11,11 +11,19 @@
  * friction (sideways), so the robot neither slides sideways nor pushes through anything: contacts are
  * resolved by Box2D against static walls, target and obstacle.
  *
- * Sonar model: each cone is sampled by `rays` rays; a ray echoes from the first surface it meets only
- * when it meets it within max_incidence_deg of the surface normal (specular reflection beyond), and a
- * reading is the nearest echo of its rays. With corner_echo_range > 0 a corner in the cone (the four of
- * a box obstacle and the field's four, in line of sight) echoes too, from any direction, up to that
- * range: the diffuse echo of edges and corners that planes lack (Kuc and Siegel 1987). Off by default.
+ * Sonar model (Kuc and Siegel 1987; Bozma and Kuc 1991): a transducer hears three kinds of reflector.
+ *  - Faces (the walls, a box's sides, the cylinders' curved surfaces): each cone is sampled by `rays`
+ *    rays; a ray echoes from the first surface it meets only when it meets it within max_incidence_deg
+ *    of the surface normal (specular reflection beyond: the echo misses the transducer).
+ *  - Concave corners (the field's four, where two walls meet facing the robot): a corner returns a pulse
+ *    towards where it came from whatever the direction inside it (a retro-reflector), as strongly as a
+ *    normal face; heard when it is inside the cone, in line of sight, within corner_echo_range.
+ *  - Convex edges (the four vertical edges of a box): an edge diffracts a pulse back from any direction
+ *    around it, weakly (about 0.4 of a normal face's amplitude); heard when it is inside the cone, in
+ *    line of sight, within edge_echo_range (shorter: a threshold set by a face at max_range hears an
+ *    echo of relative strength s out to s x max_range).
+ * A reading is the range of the nearest echo of any kind (a range-finding sonar reports the first echo
+ * that crosses its threshold), and names its kind (SonarReading::echo).
  */
 #include <memory>
 #include <random>
@@ -35,12 +43,18 @@ class b2Fixture;
 namespace yamabico_rl {
 namespace sim {
 
+/** @brief What a sonar reading echoed from. */
+enum class Echo { None, Face, Corner, Edge };
+/** @brief "none", "face", "corner", "edge". */
+const char* echoName(Echo e);
+
 /** @brief One sonar's reading. */
 struct SonarReading {
   int index = 0;        //!< 0..count-1
   double angle = 0.0;   //!< [rad] heading relative to the robot heading
   double range = 0.0;   //!< [m] from the sonar's own pose to the nearest echo; max_range without echo
   Pose2D pose;          //!< sonar pose in the map frame
+  Echo echo = Echo::None;  //!< the reflector of the nearest echo (None: no echo, or a lost reading)
 };
 
 /** @brief What one control period did. */
@@ -127,7 +141,8 @@ class World {
   std::vector<double> ray_offsets_;   //!< [rad] ray directions within a cone
   std::vector<double> sonar_angles_;  //!< [rad] sonar headings in the robot frame
   double cos_max_incidence_ = 1.0;
-  std::vector<std::pair<double, double>> corners_;  //!< [m] the box obstacle's and the field's corners
+  std::vector<std::pair<double, double>> corners_;  //!< [m] the field's corners (concave)
+  std::vector<std::pair<double, double>> edges_;    //!< [m] the box obstacle's vertical edges (convex)
   std::mt19937_64 noise_rng_;
 };
 
