@@ -74,6 +74,9 @@ if(CATKIN_ENABLE_TESTING AND TARGET yamabico_base_node)
     target_link_libraries(test_base_policy ${catkin_LIBRARIES})
     add_dependencies(test_base_policy ${${PROJECT_NAME}_EXPORTED_TARGETS} yamabico_base_node yamabico_base_emulator
                      q_policy target_tracker sonar_quantizer)
+    # Learning continued from the shipped policy over the same path, saved and loadable.
+    add_rostest(test/ros/base_learn.test DEPENDENCIES yamabico_base_node yamabico_base_emulator q_policy target_tracker
+                sonar_quantizer yamabico_evaluate)
   elseif(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/base_policy.test)
     message(STATUS "yamabico_rl: test_base_policy left out: no config/policies/default yet")
     # Built anyway, to run by hand with another policy: rostest yamabico_rl base_policy.test policy:=DIR

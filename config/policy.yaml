@@ -8,6 +8,9 @@ save_dir: ""               # learn mode: the policy directory the table is writt
 save_period: 60.0          # [s] wall time between saves while learning; 0: only when done and at shutdown
 tracker_config: ""         # the tracker.yaml the target_tracker runs (its default_lost_side); empty: the policy's record
 config_dir: ""             # sim.yaml, quantizer.yaml, som.yaml recorded in a saved policy learned from zero
+profile: ""                # profiles laid over config_dir's files and sim_config (config/profiles/, docs/PAPER.md)
+sim_config: ""             # learn mode: the simulator the node learns in (with the profile), recorded in the saved
+                           # policy's config.yaml; empty: the start policy's record (or config_dir's sim.yaml)
 execute_temperature: 0.0   # execute mode: 0 greedy (ties broken by the seeded rng); > 0 Boltzmann sampling, no learning
 sync_tolerance: 0.0        # [s] 0: pair observation and sonar state by identical stamps (the simulator, lockstep);
                            #     > 0: the newest of each within this of each other (real time, hardware)

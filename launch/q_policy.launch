@@ -16,6 +16,8 @@
   <arg name="max_episodes" default="0" doc="learn mode: stop after this many episodes (0: train.yaml's value)"/>
   <arg name="config" default="$(find yamabico_rl)/config/policy.yaml" doc="the node's parameters"/>
   <arg name="train_config" default="$(find yamabico_rl)/config/train.yaml" doc="learn mode: the learning parameters"/>
+  <arg name="profile" default="" doc="learn mode: a profile of config/profiles/ whose train.yaml is laid over train_config (and sim.yaml over sim_config); empty: none"/>
+  <arg name="sim_config" default="" doc="learn mode: the simulator the graph learns in, recorded in the saved policy; empty: the start policy's record"/>
   <arg name="tracker_config" default="$(find yamabico_rl)/config/tracker.yaml" doc="the tracker's parameters (lost side)"/>
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="required" default="false" doc="end the whole launch when the node ends (learn: when done; not with respawn)"/>
@@ -28,6 +30,7 @@
         launch-prefix="$(eval (find('yamabico_rl') + '/scripts/q_policy_resume ' + save_dir) if (respawn and mode == 'learn' and save_dir != '') else '')">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam if="$(eval mode == 'learn')" command="load" file="$(arg train_config)"/>
+    <rosparam if="$(eval mode == 'learn' and profile != '')" command="load" file="$(find yamabico_rl)/config/profiles/$(arg profile)/train.yaml"/>
     <!-- the simulator node draws full-task scenarios: easy missions are the in-process trainer's -->
     <param if="$(eval mode == 'learn')" name="lem/enabled" value="false"/>
     <param name="mode" value="$(arg mode)"/>
@@ -39,5 +42,7 @@
     <param if="$(eval max_episodes != 0)" name="max_episodes" value="$(arg max_episodes)"/>
     <param name="tracker_config" value="$(arg tracker_config)"/>
     <param name="config_dir" value="$(find yamabico_rl)/config"/>
+    <param name="profile" value="$(arg profile)"/>
+    <param name="sim_config" value="$(arg sim_config)"/>
   </node>
 </launch>

@@ -28,6 +28,7 @@
   <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
   <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
+  <arg name="max_episodes" default="0" doc="learn mode: stop (and save) after this many episodes (0: train.yaml's)"/>
   <arg name="with_policy" default="true" doc="false: no q_policy (drive wheel_cmd / cmd_vel yourself)"/>
   <arg name="sync_tolerance" default="0.15" doc="[s] q_policy pairs observation and sonar state within this"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the policy's, else the shipped default"/>
@@ -40,7 +41,7 @@
   <arg name="env_loader_used" value="$(eval remote_env_loader or (find('yamabico_rl') + '/scripts/yamabico_env_loader'))"/>
   <arg name="emulator_link" default="/tmp/yamabico_base" doc="emulate:=true: the emulator's pty symlink"/>
   <arg name="scenario" default="" doc="emulate:=true: scenario YAML to cycle through; empty: random"/>
-  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF) and the emulated world"/>
+  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF), the emulated world, and in learn mode the world the saved policy records"/>
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <!-- the map the policy names in its q_table.txt ("map som_<hash>.map"), as train.launch finds it
        (a missing policy stops the launch here, naming the file) -->
@@ -89,6 +90,8 @@
         <arg name="policy" value="$(arg policy)"/>
         <arg name="map" value="$(arg map_used)"/>
         <arg name="save_dir" value="$(arg save_dir)"/>
+        <arg name="max_episodes" value="$(arg max_episodes)"/>
+        <arg name="sim_config" value="$(eval sim_config if mode == 'learn' else '')"/>
         <arg name="seed" value="$(arg seed)"/>
         <arg name="output" value="$(arg output)"/>
       </include>

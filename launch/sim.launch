@@ -20,6 +20,7 @@
   <arg name="scenario" default="" doc="scenario YAML file to cycle through; empty: random scenarios"/>
   <arg name="lockstep" default="false" doc="advance one control period per command, as fast as the graph answers"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
+  <arg name="profile" default="" doc="a profile of config/profiles/ laid over the simulator's parameters (paper: the paper's simulated sonar); empty: the realistic simulator"/>
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
   <arg name="record_csv" default="" doc="exploration: write the 7 front sonar ranges of every step here"/>
   <arg name="controller" default="policy" doc="policy: q_policy drives the robot; explorer: random wheel commands"/>
@@ -35,6 +36,7 @@
 
   <include file="$(find yamabico_rl)/launch/yamabico_sim.launch">
     <arg name="sim_config" value="$(arg sim_config)"/>
+    <arg name="profile" value="$(arg profile)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>

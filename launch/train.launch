@@ -24,6 +24,7 @@
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
   <arg name="train_config" default="$(find yamabico_rl)/config/train.yaml" doc="learning parameters"/>
+  <arg name="profile" default="" doc="a profile of config/profiles/ whose sim.yaml and train.yaml are laid over sim_config and train_config (paper: the paper's simulated sonar); empty: none"/>
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <arg name="required" default="true" doc="end the launch when q_policy is done"/>
   <!-- the map the start policy names in its q_table.txt ("map som_<hash>.map") -->
@@ -34,6 +35,7 @@
 
   <include file="$(find yamabico_rl)/launch/yamabico_sim.launch">
     <arg name="sim_config" value="$(arg sim_config)"/>
+    <arg name="profile" value="$(arg profile)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="lockstep" value="true"/>
     <arg name="output" value="$(arg output)"/>
@@ -59,6 +61,8 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="max_episodes" value="$(arg max_episodes)"/>
     <arg name="train_config" value="$(arg train_config)"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="sim_config" value="$(arg sim_config)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="required" value="$(arg required)"/>
   </include>

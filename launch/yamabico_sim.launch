@@ -3,6 +3,7 @@
      required (its end ends the launch) when max_episodes is set, or when `required` is true. -->
 <launch>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters (loaded with config/sim_node.yaml, the node's own)"/>
+  <arg name="profile" default="" doc="a profile of config/profiles/ whose sim.yaml is laid over sim_config (paper: the paper's simulated sonar); empty: none"/>
   <arg name="seed" default="1" doc="seeds the scenarios and the sensor noise"/>
   <arg name="scenario" default="" doc="scenario YAML file to cycle through; empty: random scenarios"/>
   <arg name="lockstep" default="false" doc="advance one control period per wheel command (publishes /clock)"/>
@@ -14,6 +15,7 @@
   <node pkg="yamabico_rl" type="yamabico_sim" name="yamabico_sim" output="$(arg output)"
         respawn="$(arg respawn)" required="$(eval not arg('respawn') and (arg('required') or arg('max_episodes') != 0))">
     <rosparam command="load" file="$(arg sim_config)"/>
+    <rosparam if="$(eval profile != '')" command="load" file="$(find yamabico_rl)/config/profiles/$(arg profile)/sim.yaml"/>
     <rosparam command="load" file="$(find yamabico_rl)/config/sim_node.yaml"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="scenario_file" value="$(arg scenario)"/>

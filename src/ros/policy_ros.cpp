@@ -128,10 +128,23 @@ PolicyRos::PolicyRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   if (!have_record && !cfg_.config_dir.empty()) {
     try {
       const learning::TrainConfig node_train = train;
-      setup_ = learning::loadTrainSetup(cfg_.config_dir, cfg_.config_dir + "/train.yaml");
+      setup_ = learning::loadTrainSetup(ConfigSet(cfg_.config_dir, cfg_.profile));
       setup_.train = node_train;
     } catch (const std::exception& e) {
       throw ParamError(pname("config_dir") + ": " + e.what());
+    }
+  }
+  // Learning continued from a policy goes on in the world the launch runs, which the saved policy records.
+  if (learn && !cfg_.sim_config.empty()) {
+    try {
+      sim::SimConfig world;
+      ConfigSet(cfg_.config_dir.empty() ? cfg_.sim_config.substr(0, cfg_.sim_config.rfind('/')) : cfg_.config_dir,
+                cfg_.profile)
+          .load("sim.yaml", world, false, cfg_.sim_config);
+      world.check();
+      setup_.sim = world;
+    } catch (const std::exception& e) {
+      throw ParamError(pname("sim_config") + ": " + e.what());
     }
   }
   if (!cfg_.tracker_config.empty()) {

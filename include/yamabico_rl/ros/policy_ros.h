@@ -70,6 +70,8 @@ struct PolicyRosConfig {
   double save_period = 60.0;       //!< [s] wall time between periodic saves; 0: only when done and at shutdown
   std::string tracker_config;      //!< tracker.yaml of the running tracker (its default_lost_side); empty: the policy's record
   std::string config_dir;          //!< sim.yaml, quantizer.yaml, som.yaml recorded in a saved policy (learn from zero)
+  std::string profile;             //!< profiles laid over config_dir's files and sim_config (common/config_profile.h)
+  std::string sim_config;          //!< learn mode: the simulator the node learns in, recorded in the saved policy; empty: the record's
   double execute_temperature = 0;  //!< execute mode: 0 greedy (ties broken at random), > 0 Boltzmann sampling
   double sync_tolerance = 0.0;     //!< [s] 0: pair by identical stamps; > 0: nearest within this (real time)
   double resend_after = 0.5;       //!< [s] wall time after which a repeated stamp re-sends the last command
@@ -93,6 +95,8 @@ struct PolicyRosConfig {
     v("save_period", save_period, 0.0, 1e7, "[s] between periodic saves (0: when done and at shutdown)");
     v("tracker_config", tracker_config, 0, 0, "tracker.yaml of the running tracker (default_lost_side)");
     v("config_dir", config_dir, 0, 0, "sim/quantizer/som yaml recorded in a saved policy");
+    v("profile", profile, 0, 0, "profiles laid over config_dir's files and sim_config");
+    v("sim_config", sim_config, 0, 0, "learn: the simulator learned in, recorded in the saved policy");
     v("execute_temperature", execute_temperature, 0.0, 1e9, "execute: 0 greedy, > 0 Boltzmann sampling");
     v("sync_tolerance", sync_tolerance, 0.0, 10.0, "[s] 0: identical stamps; > 0: nearest within this");
     v("resend_after", resend_after, 0.0, 3600.0, "[s] re-send the last command on a repeated stamp after this");
