@@ -5,7 +5,8 @@ the fixed scenarios of test/data/shipped_policy_scenarios.yaml: 10 without an ob
 then 10 with one.
 
 It checks that the graph does exactly what the in-process evaluation (`yamabico_evaluate`, the same
-core objects, the same seed) does with the same policy on the same scenarios -- the same outcome
+core objects, the same seed, in the simulator the graph runs: `sim_config`, which may differ from the
+one the policy was trained in) does with the same policy on the same scenarios -- the same outcome
 after the same number of control periods, scenario by scenario -- and that the policy reaches the
 target in at least `min_clear_successes` of the 10 scenarios without an obstacle in the way and in
 at least `min_in_way_successes` of the 10 with it. Issue 5 asks for 9 of 10 with the obstacle in the
@@ -38,6 +39,7 @@ class ShippedPolicy(unittest.TestCase):
         min_clear = int(rospy.get_param("~min_clear_successes", 9))
         min_in_way = int(rospy.get_param("~min_in_way_successes", 9))
         timeout = float(rospy.get_param("~timeout", 200.0))
+        sim_config = rospy.get_param("~sim_config")
         with open(scenarios) as f:
             count = len(yaml.safe_load(f))
         self.assertEqual(count, 20, "the scenario file must hold 10 clear and 10 in-the-way scenarios")
@@ -63,7 +65,8 @@ class ShippedPolicy(unittest.TestCase):
 
         exe = find_node(PKG, "yamabico_evaluate")
         self.assertTrue(exe, "yamabico_evaluate not found")
-        out = subprocess.run([exe[0], "--scenarios", scenarios, "--policy", policy, "--seed", str(seed), "--verbose"],
+        out = subprocess.run([exe[0], "--scenarios", scenarios, "--policy", policy, "--seed", str(seed), "--verbose",
+                              "--sim-config", sim_config],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
         self.assertEqual(out.returncode, 0, out.stderr)
         core = [json.loads(l) for l in out.stdout.splitlines() if l.startswith('{"decisions"')]
