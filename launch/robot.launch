@@ -25,7 +25,7 @@
   <arg name="baud" default="115200" doc="baud rate, 8N1"/>
   <arg name="camera_device" default="/dev/video0" doc="camera: a video device, a video file or an image file"/>
   <arg name="camera_rate" default="5" doc="[Hz] camera frames = decisions: 1 / control_period of the policy's training (sim.yaml)"/>
-  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR); none: learn mode from an all-zero table on map (or the default map)"/>
   <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
   <arg name="max_episodes" default="0" doc="learn mode: stop (and save) after this many episodes (0: train.yaml's)"/>
@@ -45,7 +45,8 @@
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
   <!-- the map the policy names in its q_table.txt ("map som_<hash>.map"), as train.launch finds it
        (a missing policy stops the launch here, naming the file) -->
-  <arg name="map_used" value="$(eval map if map else ((policy + '/' + open(policy + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if (with_policy and policy) else default_map))"/>
+  <arg name="policy_used" value="$(eval '' if policy == 'none' else policy)"/>
+  <arg name="map_used" value="$(eval map if map else ((policy_used + '/' + open(policy_used + '/q_table.txt').read().split('\nmap ')[1].split()[0]) if (with_policy and policy_used) else default_map))"/>
 
   <param name="/use_sim_time" value="false"/>
   <param name="robot_description" command="$(find yamabico_rl)/scripts/make_urdf.py $(arg sim_config)"/>
@@ -87,7 +88,7 @@
     <group if="$(arg with_policy)">
       <include file="$(find yamabico_rl)/launch/q_policy.launch">
         <arg name="mode" value="$(arg mode)"/>
-        <arg name="policy" value="$(arg policy)"/>
+        <arg name="policy" value="$(arg policy_used)"/>
         <arg name="map" value="$(arg map_used)"/>
         <arg name="save_dir" value="$(arg save_dir)"/>
         <arg name="max_episodes" value="$(arg max_episodes)"/>
