@@ -9,6 +9,7 @@
   <arg name="seed" default="1" doc="seeds the scenarios, the sensor noise and the fault injection"/>
   <arg name="scenario" default="" doc="scenario YAML file to cycle through; empty: random scenarios"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="the simulated world"/>
+  <arg name="profile" default="" doc="a profile of config/profiles/ whose sim.yaml is laid over sim_config; empty: none"/>
   <arg name="config" default="$(find yamabico_rl)/config/base_emulator.yaml" doc="the emulated base"/>
   <arg name="publish_camera" default="true" doc="publish the simulated camera image"/>
   <arg name="camera_rate" default="10" doc="[Hz] camera frames"/>
@@ -16,6 +17,7 @@
 
   <node pkg="yamabico_rl" type="yamabico_base_emulator" name="yamabico_base_emulator" output="$(arg output)">
     <rosparam command="load" file="$(arg sim_config)"/>
+    <rosparam if="$(eval profile != '')" command="load" file="$(find yamabico_rl)/config/profiles/$(arg profile)/sim.yaml"/>
     <rosparam command="load" file="$(arg config)"/>
     <param name="link" value="$(arg link)"/>
     <param name="seed" value="$(arg seed)"/>

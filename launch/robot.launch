@@ -29,6 +29,7 @@
   <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
   <arg name="max_episodes" default="0" doc="learn mode: stop (and save) after this many episodes (0: train.yaml's)"/>
+  <arg name="profile" default="" doc="a profile of config/profiles/ laid over the emulated world (its sim.yaml) and, in learn mode, the learning parameters (its train.yaml); continue: learning continued from a policy; empty: none"/>
   <arg name="with_policy" default="true" doc="false: no q_policy (drive wheel_cmd / cmd_vel yourself)"/>
   <arg name="sync_tolerance" default="0.15" doc="[s] q_policy pairs observation and sonar state within this"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the policy's, else the shipped default"/>
@@ -58,6 +59,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="sim_config" value="$(arg sim_config)"/>
+    <arg name="profile" value="$(arg profile)"/>
     <arg name="camera_rate" value="$(arg camera_rate)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
@@ -93,6 +95,7 @@
         <arg name="save_dir" value="$(arg save_dir)"/>
         <arg name="max_episodes" value="$(arg max_episodes)"/>
         <arg name="sim_config" value="$(eval sim_config if mode == 'learn' else '')"/>
+        <arg name="profile" value="$(arg profile)"/>
         <arg name="seed" value="$(arg seed)"/>
         <arg name="output" value="$(arg output)"/>
       </include>

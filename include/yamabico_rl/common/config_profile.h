@@ -11,8 +11,8 @@
  * A profile file that overlays no config file of the directory (a misspelt name) is refused too.
  *
  * The launch files follow the same rule with `profile:=NAME`: they load the profile's sim.yaml after the
- * simulator's file and its train.yaml after train.yaml, so a profile meant for the launch files holds both
- * (an empty map where it changes nothing).
+ * simulator's file and its train.yaml after train.yaml, so every profile holds both (an empty map where it
+ * changes nothing).
  */
 #include <string>
 #include <vector>
