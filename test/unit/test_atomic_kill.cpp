@@ -1,4 +1,4 @@
-// kill -9 during a save (issue 7, faults): a child process saves a policy directory
+// kill -9 during a save: a child process saves a policy directory
 // (learning::saveTable) and a Kohonen map file (sonar::saveSomMap) in a loop, alternating two
 // contents A and B; the parent SIGKILLs it at seeded random moments (after 0, 1 or 2 whole saves, a
 // seeded fraction of a save's duration into the next). After every kill both load, and each gives
@@ -216,7 +216,9 @@ TEST_P(AtomicKillSave, SavesKilledAtRandomMomentsLeaveOneWholeContent) {
   EXPECT_GT(waited, 0);
   EXPECT_GT(seen_a, 0);
   EXPECT_GT(seen_b, 0);
-  if (same_config) EXPECT_EQ(kept_previous_config, 0) << "one config is never rewritten";
+  if (same_config) {
+    EXPECT_EQ(kept_previous_config, 0) << "one config is never rewritten";
+  }
 
   // The leftovers do not disturb a later save and load.
   saveBoth(tmp.path, b);

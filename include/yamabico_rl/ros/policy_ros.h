@@ -23,8 +23,8 @@
  *    latency_window commands, wall clock, real time only), episodes, success rate, ordering anomalies,
  *    deadline accounting
  *
- * Real time (sync_tolerance > 0) deadline accounting: a fresh (paired) state is due every control_period of
- * wall time; on each period with none for 1.5 control periods the node counts a missed period and either
+ * Real time (sync_tolerance > 0) deadline accounting: a fresh (paired) state is due every control period of
+ * wall time (the control_period of the sim.yaml the policy was trained under, or the parameter control_period); on each period with none for 1.5 control periods the node counts a missed period and either
  * stops the wheels (on_missing_state stop, the default: a 0/0 command stamped now) or re-sends the last
  * command (hold, at most max_hold_periods in a row, then stop). Lockstep (sync_tolerance = 0) has no
  * deadline: the simulator waits for the command.
@@ -39,7 +39,6 @@
  * others are accepted and unused). With a policy that records its training configuration, its values are
  * the defaults.
  */
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <ros/ros.h>
 
@@ -51,8 +50,10 @@
 #include "yamabico_rl/EpisodeEvent.h"
 #include "yamabico_rl/SonarState.h"
 #include "yamabico_rl/TargetObservation.h"
+#include "yamabico_rl/common/latency_window.h"
 #include "yamabico_rl/learning/online_agent.h"
 #include "yamabico_rl/learning/trainer.h"
+#include "yamabico_rl/ros/diagnostics.h"
 
 namespace yamabico_rl {
 
@@ -79,7 +80,7 @@ struct PolicyRosConfig {
   double min_rate = 1.0;           //!< [Hz] state rate below this is a diagnostics warning
   double max_rate = 10000.0;       //!< [Hz] state rate above this is a diagnostics warning
   double marker_height = 0.8;      //!< [m] height of the rviz text above base_link
-  double control_period = 0.2;     //!< [s] wall; real time (sync_tolerance > 0): a fresh state is due every period (0: no deadline accounting)
+  double control_period = 0.0;     //!< [s] wall; real time (sync_tolerance > 0): a fresh state is due every period (0: the policy's sim.yaml control_period)
   std::string on_missing_state = "stop";  //!< real time: a period without a fresh state: stop (wheels 0/0) or hold (re-send the last command)
   int max_hold_periods = 5;        //!< hold: stop anyway after this many missed periods in a row (0: hold forever)
   int latency_window = 1000;       //!< commands over which the latency percentiles are taken
@@ -104,24 +105,13 @@ struct PolicyRosConfig {
     v("min_rate", min_rate, 0.0, 1e6, "[Hz] lowest healthy state rate");
     v("max_rate", max_rate, 0.0, 1e9, "[Hz] highest healthy state rate");
     v("marker_height", marker_height, -10.0, 10.0, "[m] rviz text height above base_link");
-    v("control_period", control_period, 0.0, 60.0, "[s] real time: a fresh state is due every period (0: off)");
+    v("control_period", control_period, 0.0, 60.0, "[s] real time: a fresh state is due every period (0: the policy's own)");
     v("on_missing_state", on_missing_state, 0, 0, "real time, no fresh state in a period: stop or hold");
     v("max_hold_periods", max_hold_periods, 0, 1e6, "hold: stop after this many missed periods in a row (0: never)");
     v("latency_window", latency_window, 1, 1e6, "commands in the latency percentile window");
     v("max_state_age", max_state_age, 0.0, 3600.0, "[s] real time: older halves are stale, dropped (0: off)");
     v("clock_jump_threshold", clock_jump_threshold, 0.0, 1e6, "[s] sim time: the clock going back by more = a jump back");
   }
-};
-
-/** @brief The last `size` samples of a latency [s] and their percentiles. */
-struct LatencyWindow {
-  size_t size = 1000;
-  std::vector<double> ring;
-  size_t next = 0;
-  uint64_t total = 0;
-  void add(double x);
-  /** @brief p in (0, 1]: the smallest sample with at least p of the window at or below it (0 when empty). */
-  double percentile(double p) const;
 };
 
 class PolicyRos {
@@ -151,7 +141,7 @@ class PolicyRos {
   /** Real-time pairing: true (counted, warned) when @p stamp is older than max_state_age. */
   bool tooOld(const ros::Time& stamp, const char* what);
   void onDeadlineTimer(const ros::WallTimerEvent&);
-  void publishStatus(const learning::AgentStep& step);
+  void publishStatus(const learning::AgentStep& step);  // q_policy/status and q_policy/marker
   void finish();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   std::string summaryJson() const;
@@ -164,8 +154,8 @@ class PolicyRos {
 
   ros::Subscriber obs_sub_, sonar_sub_, episode_sub_;
   ros::Publisher cmd_pub_, status_pub_, marker_pub_;
-  ros::WallTimer save_timer_, diag_timer_, deadline_timer_;
-  diagnostic_updater::Updater updater_;
+  ros::WallTimer save_timer_, deadline_timer_;
+  NodeDiagnostics diagnostics_;
   double freq_min_ = 0.0, freq_max_ = 0.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> state_rate_;
 
