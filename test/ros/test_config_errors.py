@@ -103,6 +103,24 @@ class ConfigErrors(unittest.TestCase):
         self.check_refused(status, out, "yamabico_base", "unknown parameter '/yamabico_base/cmd_timout'")
         print("unknown parameter: the launch ended after %.1f s with status %d" % (secs, status))
 
+    def test_refusal_while_the_launch_is_still_starting(self):
+        # A node that refuses at once, while roslaunch still starts the nodes after it: roslaunch fails to
+        # add the next process to the monitor that the refusal shut down, and exits 1 on its own; the
+        # refusal must still decide the status.
+        refuser = os.path.join(self.tmp, "refuse.sh")
+        with open(refuser, "w") as f:
+            f.write("#!/bin/sh\necho '[FATAL] refuser: refused its test configuration'\nexit %d\n" % CONFIG_ERROR)
+        os.chmod(refuser, 0o755)
+        launch = os.path.join(self.tmp, "refusal_during_start.launch")
+        later = "".join('  <node pkg="%s" type="yamabico_urdf" name="later_%d" launch-prefix="sleep 30"/>\n' % (PKG, i)
+                        for i in range(40))
+        with open(launch, "w") as f:
+            f.write('<launch>\n  <node pkg="%s" type="yamabico_urdf" name="refuser" output="screen" launch-prefix="%s"/>\n%s</launch>\n'
+                    % (PKG, refuser, later))
+        status, out, secs = self.launch(launch)
+        self.check_refused(status, out, "refuser", "refused its test configuration")
+        print("refusal during start: the launch ended after %.1f s with status %d" % (secs, status))
+
 
 if __name__ == "__main__":
     rostest.rosrun(PKG, "config_errors", ConfigErrors)
