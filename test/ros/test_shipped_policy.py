@@ -8,9 +8,9 @@ It checks that the graph does exactly what the in-process evaluation (`yamabico_
 core objects, the same seed) does with the same policy on the same scenarios -- the same outcome
 after the same number of control periods, scenario by scenario -- and that the policy reaches the
 target in at least `min_clear_successes` of the 10 scenarios without an obstacle in the way and in
-at least `min_in_way_successes` of the 10 with it. Issue 5 asks for 9 of 10 with the obstacle in the
-way; the launch file sets what the shipped policy reaches today, as a floor against regressions (see
-docs/LEARNING.md for where that stands).
+at least `min_in_way_successes` of the 10 with it. The aim is 9 of 10 with the obstacle in the way;
+the launch file sets what the shipped policy reaches today, as a floor against regressions (see
+docs/LEARNING.md for where the table stands).
 """
 import json
 import os
