@@ -33,3 +33,6 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 yamabico_add_rostest_gtest(test_base_policy test/ros/base_policy.test test/ros/test_base_policy.cpp
                            NEEDS yamabico_base_node yamabico_base_emulator q_policy target_tracker sonar_quantizer)
+# Learning continued from the shipped policy over the same path, saved and loadable.
+yamabico_add_rostest(test/ros/base_learn.test
+                     NEEDS yamabico_base_node yamabico_base_emulator q_policy target_tracker sonar_quantizer yamabico_evaluate)
