@@ -15,7 +15,7 @@ endforeach()
 yamabico_add_program(yamabico_explore src/tools/explore.cpp yamabico_sim_core yamabico_sonar)
 yamabico_add_program(yamabico_scene src/tools/scene.cpp yamabico_learning)
 
-foreach(t world sonar_model camera_model scenario sim_config)
+foreach(t world sonar_model sonar_echoes camera_model scenario sim_config)
   yamabico_add_gtest(test_${t} test/unit/test_${t}.cpp yamabico_sim_core)
 endforeach()
 
