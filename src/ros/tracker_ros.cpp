@@ -4,48 +4,22 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <algorithm>
+#include <iomanip>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "yamabico_rl/common/atomic_file.h"
 #include "yamabico_rl/common/params.h"
+#include "yamabico_rl/common/yaml_params.h"
+#include "yamabico_rl/ros/conversions.h"
 #include "yamabico_rl/ros/names.h"
 #include "yamabico_rl/ros/wrapper_nodelet.h"
 #include "yamabico_rl/ros/ros_params.h"
 #include "yamabico_rl/vision/debug_draw.h"
+#include "yamabico_rl/vision/image_input.h"
 
 namespace yamabico_rl {
-
-TargetObservation toObservationMsg(const vision::Detection& d, int state, const std_msgs::Header& header) {
-  TargetObservation m;
-  m.header = header;
-  m.visible = d.visible;
-  m.image_width = static_cast<uint32_t>(d.image_width);
-  m.image_height = static_cast<uint32_t>(d.image_height);
-  m.cx = d.cx;
-  m.cy = d.cy;
-  m.bbox_x = d.bbox.x;
-  m.bbox_y = d.bbox.y;
-  m.bbox_width = d.bbox.width;
-  m.bbox_height = d.bbox.height;
-  m.area = d.area;
-  m.size_height = d.size_height;
-  m.size_measure = d.size_measure;
-  m.cx_norm = d.cx_norm;
-  m.cy_norm = d.cy_norm;
-  m.area_norm = d.area_norm;
-  m.bbox_x_norm = d.bbox_norm.x;
-  m.bbox_y_norm = d.bbox_norm.y;
-  m.bbox_width_norm = d.bbox_norm.width;
-  m.bbox_height_norm = d.bbox_norm.height;
-  m.state = static_cast<uint8_t>(state);
-  m.state_name = vision::stateName(state);
-  if (vision::isSeenState(state)) {
-    m.position = vision::positionName(vision::statePosition(state));
-    m.size = vision::sizeName(vision::stateSize(state));
-  }
-  return m;
-}
 
 // ---------------------------------------------------------------------------------------------------------
 // dynamic_reconfigure <-> core config, by name (the names are the visit() names)
@@ -128,7 +102,7 @@ yamabico_rl::TrackerConfig toReconfigure(const vision::TrackerConfig& c) {
 namespace {
 vision::TrackerConfig loadConfig(ros::NodeHandle& nh_priv) {
   vision::TrackerConfig c;
-  ros_params::load(nh_priv, c, {"queue_size", "min_rate", "max_rate", "image_transport"});
+  ros_params::load(nh_priv, c, {"queue_size", "min_rate", "max_rate", "image_transport", "save_config_to"});
   c.check();  // the relations between fields (min <= max, left < right, side names)
   return c;
 }
@@ -141,7 +115,7 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
       tracker_(config_),
       state_(config_.state),
       it_(nh),
-      updater_(nh, nh_priv) {
+      diagnostics_(nh, nh_priv, "camera") {
   int queue_size = 5;
   nh_priv_.param("queue_size", queue_size, queue_size);
   nh_priv_.param("min_rate", min_rate_, min_rate_);
@@ -161,15 +135,14 @@ TrackerRos::TrackerRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
   debug_pub_ = it_.advertise(names::kTargetDebugImage, 1);
   episode_sub_ = nh_.subscribe(names::kEpisode, 10, &TrackerRos::episodeCallback, this);
   reset_srv_ = nh_priv_.advertiseService("reset_memory", &TrackerRos::resetMemory, this);
+  nh_priv_.param("save_config_to", save_config_to_, save_config_to_);
+  save_srv_ = nh_priv_.advertiseService("save_config", &TrackerRos::saveConfig, this);
 
-  updater_.setHardwareID("camera");
+  // Wall-clock reports (NodeDiagnostics): they go on when /clock stops or jumps back (a restarted simulator).
   rate_status_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
       diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10), "input rate");
-  updater_.add(*rate_status_);
-  updater_.add("tracker", this, &TrackerRos::diagnose);
-  // Wall clock: the reports go on when /clock stops or jumps back (a restarted simulator).
-  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(std::max(0.05, updater_.getPeriod())),
-                                           [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diagnostics_.updater().add(*rate_status_);
+  diagnostics_.updater().add("tracker", this, &TrackerRos::diagnose);
 
   // The server reads the same private parameters (clamped to the same ranges) and calls
   // reconfigure() once with them; later calls come from rqt_reconfigure / set_parameters.
@@ -194,10 +167,10 @@ void TrackerRos::reconfigure(yamabico_rl::TrackerConfig& dr, uint32_t /*level*/)
     state_.setConfig(next.state);
     config_ = next;
     ROS_INFO("%s: reconfigured (hue %d..%d, sat %d..%d, val %d..%d, min_area %g, subsample %d, size_min_row_pixels %d, "
-             "position %g / %g, size %g / %g, default lost side %s)",
+             "merge_gap %g, merge_overlap %g, position %g / %g, size %g / %g, default lost side %s)",
              nh_priv_.getNamespace().c_str(), config_.hue_min, config_.hue_max, config_.sat_min, config_.sat_max,
              config_.val_min, config_.val_max, config_.min_area, config_.subsample, config_.size_min_row_pixels,
-             config_.state.position_left_max,
+             config_.merge_gap, config_.merge_overlap, config_.state.position_left_max,
              config_.state.position_right_min, config_.state.size_medium_min, config_.state.size_large_min,
              config_.state.default_lost_side.c_str());
   } catch (const std::exception& e) {
@@ -218,30 +191,76 @@ bool TrackerRos::resetMemory(std_srvs::Empty::Request&, std_srvs::Empty::Respons
   return true;
 }
 
+namespace {
+/** Visitor: "key: value  # doc" lines, the layout of config/tracker.yaml (loadable by the same readers). */
+struct YamlLines {
+  std::ostringstream out;
+  template <class T>
+  void operator()(const std::string& name, const T& v, double, double, const char* doc) {
+    out << name << ": " << v << "  # " << doc << "\n";
+  }
+  void operator()(const std::string& name, const double& v, double, double, const char* doc) {
+    out << name << ": " << std::setprecision(17) << v << "  # " << doc << "\n";
+  }
+  void operator()(const std::string& name, const std::string& v, double, double, const char* doc) {
+    out << name << ": " << v << "  # " << doc << "\n";
+  }
+};
+}  // namespace
+
+bool TrackerRos::saveConfig(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  vision::TrackerConfig c;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    c = config_;
+  }
+  nh_priv_.param("save_config_to", save_config_to_, save_config_to_);  // read at each call: it may be set later
+  if (save_config_to_.empty()) {
+    res.success = false;
+    res.message = "no file to save to: set " + nh_priv_.resolveName("save_config_to");
+    return true;
+  }
+  YamlLines lines;
+  lines.out << "# target_tracker parameters as they were in effect (dynamic_reconfigure included), saved by\n"
+            << "# " << nh_priv_.resolveName("save_config") << "; load with tracker.launch config:=<this file> or\n"
+            << "# ./yamabico track --config <this file>. Meanings: config/tracker.yaml.\n";
+  c.visit(lines);
+  try {
+    writeFileAtomically(save_config_to_, lines.out.str());
+    vision::TrackerConfig check;  // what was written reads back as what is in effect
+    loadYamlParams(save_config_to_, check);
+    check.check();
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string("could not save: ") + e.what();
+    return true;
+  }
+  res.success = true;
+  res.message = "saved to " + save_config_to_;
+  ROS_INFO("%s: %s", nh_priv_.getNamespace().c_str(), res.message.c_str());
+  return true;
+}
+
 void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& msg) {
   rate_status_->tick();
-  vision::Encoding encoding;
+  // bgr8 / rgb8 as they are (a read-only view, no copy); yuv422, yuyv, bgra8, rgba8 converted; mono,
+  // Bayer and the rest dropped with the reason (vision/image_input.h).
+  vision::TrackerImage input;
   try {
-    encoding = vision::parseEncoding(msg->encoding);
+    input = vision::toTrackerImage(msg->data.data(), msg->data.size(), static_cast<int>(msg->width),
+                                   static_cast<int>(msg->height), msg->step, msg->encoding, converted_);
   } catch (const std::invalid_argument& e) {
     ROS_ERROR_THROTTLE(5.0, "%s: %s; image dropped", nh_priv_.getNamespace().c_str(), e.what());
     std::lock_guard<std::mutex> lock(mutex_);
     ++frames_dropped_;
+    last_drop_reason_ = e.what();
     return;
   }
-  const size_t row_bytes = static_cast<size_t>(msg->width) * 3;
-  if (msg->width == 0 || msg->height == 0 || msg->step < row_bytes ||
-      msg->data.size() < static_cast<size_t>(msg->step) * msg->height) {
-    ROS_ERROR_THROTTLE(5.0, "%s: malformed %s image (%ux%u, step %u, %zu data bytes); image dropped",
-                       nh_priv_.getNamespace().c_str(), msg->encoding.c_str(), msg->width, msg->height, msg->step,
-                       msg->data.size());
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++frames_dropped_;
-    return;
+  if (input.converted) {
+    ROS_INFO_ONCE("%s: converting %s images to bgr8", nh_priv_.getNamespace().c_str(), msg->encoding.c_str());
   }
-  // A read-only view of the message's pixels (no copy).
-  const cv::Mat image(static_cast<int>(msg->height), static_cast<int>(msg->width), CV_8UC3,
-                      const_cast<uint8_t*>(msg->data.data()), msg->step);
+  const cv::Mat& image = input.image;
+  const vision::Encoding encoding = input.encoding;
 
   std::lock_guard<std::mutex> lock(mutex_);
   const ros::WallTime t0 = ros::WallTime::now();
@@ -255,10 +274,12 @@ void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& msg) {
 
   ++frames_;
   ++window_frames_;
+  last_image_wall_ = ros::WallTime::now();
   if (!d.visible) {
     ++frames_unseen_;
     ++window_unseen_;
   }
+  if (d.pieces > 1) ++window_pieces_;
   window_time_sum_ += dt;
   window_time_max_ = std::max(window_time_max_, dt);
 
@@ -273,9 +294,15 @@ void TrackerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const double mean_ms = window_frames_ ? 1e3 * window_time_sum_ / window_frames_ : 0.0;
   const double unseen = window_frames_ ? static_cast<double>(window_unseen_) / window_frames_ : 0.0;
   if (frames_dropped_ > 0 && frames_ == 0) {
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "every image dropped (wrong encoding or malformed)");
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "every image dropped: " + last_drop_reason_);
   } else if (window_frames_ == 0) {
-    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no image since the last report");
+    // The camera stopped (or never started): q_policy stops the robot when its states stop coming.
+    std::ostringstream os;
+    os << "no image on " << nh_.resolveName(names::kCameraImage);
+    if (!last_image_wall_.isZero()) os << " for " << std::fixed << std::setprecision(1)
+                                       << (ros::WallTime::now() - last_image_wall_).toSec() << " s";
+    else os << " yet";
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, os.str());
   } else if (window_unseen_ == window_frames_) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "target not in view");
   } else {
@@ -286,11 +313,15 @@ void TrackerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("max processing time [ms]", 1e3 * window_time_max_);
   stat.add("frames without target since last report", window_unseen_);
   stat.add("share of frames without target", unseen);
+  stat.add("frames with the target in pieces since last report (highlight, occluder)", window_pieces_);
   stat.add("frames total", frames_);
   stat.add("frames without target total", frames_unseen_);
   stat.add("frames dropped total (encoding / malformed)", frames_dropped_);
+  stat.add("last dropped image", last_drop_reason_.empty() ? std::string("none") : last_drop_reason_);
+  stat.add("seconds since the last image",
+           last_image_wall_.isZero() ? -1.0 : (ros::WallTime::now() - last_image_wall_).toSec());
   stat.add("lost side memory", vision::lostSideName(state_.lostSide()));
-  window_frames_ = window_unseen_ = 0;
+  window_frames_ = window_unseen_ = window_pieces_ = 0;
   window_time_sum_ = window_time_max_ = 0.0;
 }
 
