@@ -8,3 +8,5 @@ publish_camera: true    # render and publish camera/image_raw + camera/camera_in
 scenario_file: ""       # scenario YAML to cycle through; empty: seeded random scenarios
 auto_reset: true        # start the next episode when one ends
 max_episodes: 0         # shut down after this many episodes (0: run forever)
+start_held: false       # lockstep mode: take no step before ~start (std_srvs/Trigger) is called, so that a
+                        # recorder or a test subscribes to /episode before the first episode can end

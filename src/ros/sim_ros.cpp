@@ -98,6 +98,16 @@ SimRos::SimRos(ros::NodeHandle& nh, ros::NodeHandle& nh_priv)
       names::kEnableMotors, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) { return setMotors(true, res); });
   disable_srv_ = nh_priv_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
       names::kDisableMotors, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) { return setMotors(false, res); });
+  held_ = cfg_.lockstep && cfg_.start_held;
+  start_srv_ = nh_priv_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      names::kStart, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+        res.success = true;
+        res.message = held_ ? "started: the next wheel command takes the first step" : "already running";
+        if (held_) ROS_INFO("yamabico_sim: %s", res.message.c_str());
+        held_ = false;
+        return true;
+      });
+  if (held_) ROS_INFO("yamabico_sim: start_held: no step before ~start is called");
 }
 
 bool SimRos::setMotors(bool enabled, std_srvs::Trigger::Response& res) {
@@ -191,6 +201,10 @@ void SimRos::onWheelCommand(const WheelCommand::ConstPtr& msg) {
   if (!cfg_.lockstep) {
     cmd_ = motors_enabled_ ? levels : sim::WheelLevels();
     return;
+  }
+  if (held_) {
+    ROS_INFO_THROTTLE(5.0, "yamabico_sim: start_held: waiting for ~start before the first step");
+    return;  // the command is not applied; the kick republishes the sensors, and the sender repeats it
   }
   if (world_->outcome() != sim::Outcome::None) {
     // Episode over and not reset automatically: wait for a reset service call.

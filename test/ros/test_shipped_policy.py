@@ -22,6 +22,7 @@ import time
 import unittest
 
 import rospy
+from std_srvs.srv import Trigger
 import rostest
 import yaml
 from roslib.packages import find_node
@@ -52,8 +53,16 @@ class ShippedPolicy(unittest.TestCase):
                 with lock:
                     events.append((e.episode, e.outcome_name, e.steps))
 
-        rospy.Subscriber("/episode", EpisodeEvent, on_event, queue_size=100)
+        sub = rospy.Subscriber("/episode", EpisodeEvent, on_event, queue_size=100)
         deadline = time.time() + timeout
+        # The simulator holds its first step (start_held) until this subscriber is connected: no episode
+        # can end before the test listens.
+        while sub.get_num_connections() == 0 and time.time() < deadline and not rospy.is_shutdown():
+            time.sleep(0.05)
+        self.assertGreater(sub.get_num_connections(), 0, "no publisher of /episode connected")
+        rospy.wait_for_service("/yamabico_sim/start", timeout=max(1.0, deadline - time.time()))
+        started = rospy.ServiceProxy("/yamabico_sim/start", Trigger)()
+        self.assertTrue(started.success, started.message)
         while time.time() < deadline and not rospy.is_shutdown():
             with lock:
                 if len(events) >= count:

@@ -26,6 +26,7 @@ constexpr const char* kMotorsMarker = "motors/marker";      //!< visualization_m
 // Services (private to the simulator node)
 constexpr const char* kResetRandom = "reset_random";        //!< yamabico_rl/ResetRandom
 constexpr const char* kSetScenario = "set_scenario";        //!< yamabico_rl/SetScenario
+constexpr const char* kStart = "start";                     //!< std_srvs/Trigger: ends start_held
 
 // Services (private to yamabico_base and yamabico_sim): a person switches the motors off and on
 constexpr const char* kEnableMotors = "enable_motors";      //!< std_srvs/Trigger

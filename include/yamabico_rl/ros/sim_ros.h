@@ -50,6 +50,7 @@ struct SimRosConfig {
   std::string scenario_file;    //!< scenarios to cycle through; empty: random scenarios
   bool auto_reset = true;       //!< start the next episode when one ends
   int max_episodes = 0;         //!< shut the node down after this many episodes (0: never)
+  bool start_held = false;      //!< lockstep: take no step before ~start is called (a recorder subscribes first)
 
   template <class V>
   void visit(V& v) {
@@ -62,6 +63,7 @@ struct SimRosConfig {
     v("scenario_file", scenario_file, 0, 0, "scenario YAML file, empty for random");
     v("auto_reset", auto_reset, 0, 1, "start the next episode automatically");
     v("max_episodes", max_episodes, 0, 1e9, "stop after this many episodes (0 = never)");
+    v("start_held", start_held, 0, 1, "lockstep: no step before ~start (subscribe first)");
   }
 };
 
@@ -105,7 +107,8 @@ class SimRos {
   ros::Publisher sonar_pub_, odom_pub_, truth_pub_, markers_pub_, episode_pub_, scenario_pub_, clock_pub_;
   std::vector<ros::Publisher> range_pubs_;
   image_transport::CameraPublisher camera_pub_;
-  ros::ServiceServer reset_srv_, set_srv_, enable_srv_, disable_srv_;
+  ros::ServiceServer reset_srv_, set_srv_, enable_srv_, disable_srv_, start_srv_;
+  bool held_ = false;  //!< lockstep, start_held: commands are ignored until ~start
   ros::Publisher motors_marker_pub_;
   bool motors_enabled_ = true;
   ros::WallTimer physics_timer_, sensor_timer_, camera_timer_, kick_timer_;
