@@ -1,0 +1,59 @@
+# Parameters of the deep Q-learner (yamabico_train_deep). The simulator and the tracker come from
+# sim.yaml and tracker.yaml beside this file. docs/DEEP.md reports what each option did, measured.
+# Units in brackets; an unknown key or an out-of-range value stops the tool with a message naming it.
+
+observation:                  # what the network sees: only the robot's own sensors
+  sonar: true                 # the 7 front sonar ranges as read, / max range (no echo or a dropout reads 1)
+  target: true                # the tracker's measures: visible, centre x/y, box width/height, area, size
+                              # measure, lost left/right (the side the target was lost on)
+  actions: true               # per frame, the action that led to it (one-hot over the 9)
+  history: "1,2,3"            # [decisions] lags of the earlier frames stacked beside the current one ("": none)
+  memory: false               # where the target was seen last (centre x, size), how long ago, seen yet
+  memory_horizon: 60.0        # [decisions] "how long ago" reaches 1 after this many
+  elapsed: false              # decisions so far / the episode's limit
+  image: false                # a downsampled colour camera image (current frame), B, G, R / 255
+  image_width: 16             # [px]
+  image_height: 12            # [px]
+
+network:
+  hidden: "256,256"           # hidden layer widths (ReLU), comma-separated
+  dueling: false              # value and advantage heads (Wang et al. 2016)
+
+dqn:
+  gamma: 0.99                 # discount per control period (a decision of k periods: gamma^k)
+  n_step: 3                   # multi-step returns over n decisions (1: one-step Q-learning)
+  double_q: true              # double Q-learning: the online network picks the next action, the target values it
+  target_update: 2000         # gradient steps between copies to the target network (0: soft updates with tau)
+  tau: 0.005                  # soft target update rate (target_update 0)
+  huber: true                 # Huber loss (false: squared error)
+  huber_delta: 1.0            # Huber threshold
+  lr: 0.0005                  # Adam learning rate
+  adam_eps: 0.0001            # Adam epsilon
+  grad_clip: 10.0             # largest gradient norm (0: no clipping)
+  batch: 64                   # transitions per gradient step
+  replay_capacity: 200000     # transitions kept (all environments)
+  learning_starts: 5000       # decisions collected before the first gradient step
+  train_every: 4.0            # decisions collected per gradient step
+  prioritized: false          # prioritised replay (Schaul et al. 2016)
+  per_alpha: 0.6              # its priority exponent
+  per_beta: 0.4               # its importance-sampling exponent at the start (annealed to 1 at the end)
+  per_eps: 0.001              # added to |TD error|
+  exploration: epsilon        # epsilon (epsilon-greedy) or boltzmann (softmax over Q / temperature)
+  eps_start: 1.0              # epsilon (or temperature) at the start
+  eps_end: 0.02               # after the decay
+  eps_decay: 200000           # [decisions] of the linear decay
+  action_repeat: 1            # control periods one decision lasts (0.2 s each)
+  reverse_actions: false      # false: Bw/Bw, Bw/St, St/Bw are never chosen (as the table's learning/reverse_actions)
+  timeout_terminal: true      # a timeout ends in a state of value 0 (as the table's learning/timeout_terminal)
+
+train:
+  seed: 1                     # seeds the network, the scenarios, exploration and the replay sampling
+  envs: 8                     # simulated robots collecting in lockstep (the result depends on it)
+  threads: 1                  # collector threads beside the learner's (0: one thread does both; the result
+                              # does not depend on it)
+  round_decisions: 16         # decisions per environment between two hand-overs of the weights
+  max_decisions: 1500000      # stop after this many decisions (an count, not wall time, keeps a run reproducible)
+  max_seconds: 600.0          # [s] wall-time limit (a safety net)
+  window: 100                 # episodes in the moving success window (progress, summary)
+  between_share: -1.0         # share of training scenarios with the obstacle in the way (< 0: sim.yaml's)
+  progress_interval: 2.0      # [s] between progress lines on stderr
