@@ -6,7 +6,7 @@
 #include <fstream>
 #include <random>
 
-#include "cli.h"
+#include "deep_cli.h"
 #include "yamabico_rl/common/seeds.h"
 #include "yamabico_rl/learning/deep/deep_env.h"
 #include "yamabico_rl/learning/deep/deep_setup.h"
@@ -18,6 +18,7 @@ namespace deep = yamabico_rl::learning::deep;
 
 static const char* kUsage =
     "usage: yamabico_bench_deep [--config DEEP_YAML] [--config-dir DIR] [--seconds S] [--torch-threads N]\n"
+    "                           [--set KEY=VALUE]...\n"
     "  the network of the config (default config/deep.yaml): microseconds per action (plain C++ and\n"
     "  libtorch, one observation), milliseconds per gradient step (its batch), microseconds per encoded\n"
     "  observation and per simulated decision (render, track, read, encode). --torch-threads N (default 1)\n"
@@ -50,17 +51,18 @@ nlohmann::json timeIt(double seconds, double unit, F f) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::vector<std::string> sets;
+  std::vector<char*> rest = cli::takeSets(argc, argv, sets);
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"config", "config-dir", "seconds", "torch-threads"});
-    const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
-    const deep::DeepSetup setup = deep::loadDeepSetup(config_dir, args.str("config", config_dir + "/deep.yaml"));
+    const cli::Args args(static_cast<int>(rest.size()), rest.data(), {"config", "config-dir", "seconds", "torch-threads"});
+    const deep::DeepSetup setup = cli::loadDeepSetup(args, sets);
     const double seconds = args.number("seconds", 2.0);
     const int tt = static_cast<int>(args.integer("torch-threads", 1));
     deep::setTorchThreads(tt);
 
     deep::DeepEnv env(setup.sim, setup.tracker, setup.deep);
     const int dim = env.dim();
-    deep::DqnLearner learner(setup.deep.network, setup.deep.dqn, dim, 1);
+    deep::DqnLearner learner(setup.deep.network, setup.deep.dqn, dim, 1, setup.deep.train.learner_threads);
     deep::QFunction q(learner.params());
     const unsigned mask = setup.deep.dqn.actionMask();
     std::mt19937_64 rng(1);
@@ -73,6 +75,7 @@ int main(int argc, char** argv) {
     j["parameters"] = learner.params().parameterCount();
     j["hidden"] = setup.deep.network.hidden;
     j["torch_threads"] = tt;
+    j["learner_threads"] = setup.deep.train.learner_threads;
     j["action_plain_us"] = timeIt(seconds, 1e6, [&] { sink = sink + q.greedy(x.data(), mask); });
     j["action_torch_us"] = timeIt(seconds, 1e6, [&] { sink = sink + static_cast<int>(learner.values(x, 1)[0] > 0); });
 

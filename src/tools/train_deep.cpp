@@ -1,10 +1,12 @@
 // yamabico_train_deep: trains the deep Q-learner from scratch (learning::deep::trainDeep) and writes a
 // deep policy directory.
+#include <sys/stat.h>
+
 #include <csignal>
-#include <cstring>
+#include <cstdlib>
 #include <sstream>
 
-#include "cli.h"
+#include "deep_cli.h"
 #include "yamabico_rl/common/atomic_file.h"
 #include "yamabico_rl/learning/deep/deep_policy.h"
 #include "yamabico_rl/learning/deep/deep_trainer.h"
@@ -28,45 +30,12 @@ static volatile bool g_stop = false;
 static void onSignal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
-  // --set KEY=VALUE may repeat: taken out before the common parser sees the rest
-  std::vector<std::string> sets;
-  std::vector<char*> rest{argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
-      sets.push_back(argv[++i]);
-    } else {
-      rest.push_back(argv[i]);
-    }
-  }
+  std::vector<std::string> sets;  // --set KEY=VALUE may repeat: taken out before the common parser
+  std::vector<char*> rest = cli::takeSets(argc, argv, sets);
   return cli::run(kUsage, [&] {
     const cli::Args args(static_cast<int>(rest.size()), rest.data(),
                          {"seed", "out", "config", "config-dir", "envs", "threads", "max-decisions", "max-seconds", "init"});
-    const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
-    const std::string deep_yaml = args.str("config", config_dir + "/deep.yaml");
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(deep_yaml);
-    } catch (const YAML::Exception& e) {
-      throw ParamError("cannot read config '" + deep_yaml + "': " + e.what());
-    }
-    if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
-    for (const std::string& s : sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw cli::UsageError("--set expects KEY=VALUE, got '" + s + "'");
-      const std::vector<std::string> parts = splitParamName(s.substr(0, eq));
-      YAML::Node node = root;
-      for (size_t i = 0; i + 1 < parts.size(); ++i) {
-        if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-        YAML::Node child = node[parts[i]];
-        node.reset(child);
-      }
-      node[parts.back()] = YAML::Load(s.substr(eq + 1));
-    }
-    deep::DeepSetup setup;
-    loadYamlParams(config_dir + "/sim.yaml", setup.sim);
-    setup.sim.check();
-    loadYamlParams(config_dir + "/tracker.yaml", setup.tracker);
-    readYamlParams(root, setup.deep, deep_yaml + (sets.empty() ? "" : " with --set"));
+    deep::DeepSetup setup = cli::loadDeepSetup(args, sets);
     deep::DeepTrainConfig& t = setup.deep.train;
     if (args.has("seed")) t.seed = static_cast<int>(args.integer("seed", 1));
     if (args.has("envs")) t.envs = static_cast<int>(args.integer("envs", 8));
@@ -105,9 +74,20 @@ int main(int argc, char** argv) {
                      {"parameters", r.net.parameterCount()},
                      {"seed", t.seed},
                      {"envs", t.envs},
-                     {"threads", t.threads}};
+                     {"threads", t.threads},
+                     {"checks", s.checks},
+                     {"kept_decisions", s.kept_decisions},
+                     {"kept_check", s.kept_check}};
     const deep::DeepModel model = deep::makeModel(r, setup);
-    deep::saveDeepPolicy(out, model, j.dump(), deep::curveCsv(r.curve));
+    writeFileAtomically(out + "/learning_curve.csv", deep::curveCsv(r.curve));
+    const std::string plot = cli::shareDir() + "/../../lib/yamabico_rl/yamabico_plot";
+    struct stat st;
+    if (stat(plot.c_str(), &st) == 0) {
+      const std::string cmd = "'" + plot + "' '" + out + "/learning_curve.csv' --out '" + out + "/learning_curve.png' >/dev/null";
+      if (std::system(cmd.c_str()) != 0) std::cerr << "train_deep: could not draw learning_curve.png\n";
+    }
+    // the model last: whoever waits for it finds the whole directory
+    deep::saveDeepPolicy(out, model, j.dump(), "");
     j["policy"] = out;
     std::cout << j.dump() << std::endl;
     return 0;

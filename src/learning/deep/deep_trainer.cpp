@@ -47,6 +47,8 @@ std::string curveCsv(const std::vector<DeepCurvePoint>& curve) {
 namespace {
 /** The seeds.h stream of the replay memory's sampling. */
 constexpr uint64_t kStreamReplay = 20;
+/** The stream of the check scenarios. */
+constexpr uint64_t kStreamCheck = 21;
 
 double threadCpu() {
   timespec ts{};
@@ -173,7 +175,7 @@ DeepTrainResult trainDeep(const DeepSetup& setup, const std::function<void(const
     if (mask & (1u << a)) allowed.push_back(a);
   }
 
-  DqnLearner learner(cfg.network, dq, dim, seed);
+  DqnLearner learner(cfg.network, dq, dim, seed, tc.learner_threads);
   if (init) learner.setParams(*init);
   ReplayBuffer replay(envs, dq.replay_capacity, dim, dq.n_step, dq.decisionGamma(), dq.prioritized ? dq.per_alpha : 0.0,
                       dq.per_eps);
@@ -245,15 +247,46 @@ DeepTrainResult trainDeep(const DeepSetup& setup, const std::function<void(const
   };
 
   const int threads = tc.threads;
-  std::vector<QFunction> qfs(static_cast<size_t>(std::max(1, threads)));
-  std::vector<double> collect_cpu(static_cast<size_t>(std::max(1, threads)), 0.0);
+  const int nt = std::max(1, threads);
+  // the check scenarios: the same ones at every check
+  std::vector<sim::Scenario> check_set;
+  if (tc.check_every > 0) {
+    sim::SimConfig check_sim = train_sim;
+    if (tc.check_between_share >= 0.0) check_sim.scenarios.between_share = tc.check_between_share;
+    for (int i = 0; i < tc.check_episodes; ++i) {
+      sim::ScenarioGenerator gen(check_sim, streamSeed(seed, static_cast<uint64_t>(i), kStreamCheck));
+      check_set.push_back(gen.next());
+    }
+  }
+  std::vector<std::unique_ptr<DeepEnv>> check_envs(static_cast<size_t>(nt));
+  std::vector<long long> check_wins(static_cast<size_t>(nt), 0);
+  bool check_due = false;
+  auto check = [&](int t, QFunction& q) {
+    auto& env = check_envs[static_cast<size_t>(t)];
+    if (!env) env = std::make_unique<DeepEnv>(setup.sim, setup.tracker, cfg);
+    long long wins = 0;
+    for (size_t i = static_cast<size_t>(t); i < check_set.size(); i += static_cast<size_t>(nt)) {
+      wins += runGreedyEpisode(*env, q, mask, check_set[i]).outcome == sim::Outcome::Success;
+    }
+    check_wins[static_cast<size_t>(t)] = wins;
+  };
+  std::vector<QFunction> qfs(static_cast<size_t>(nt));
+  std::vector<double> collect_cpu(static_cast<size_t>(nt), 0.0);
   auto work = [&](int t) {
     const double c0 = threadCpu();
     qfs[static_cast<size_t>(t)].setParams(snapshot);
-    const int nt = std::max(1, threads);
     for (int e = t; e < envs; e += nt) collect(slots[static_cast<size_t>(e)], e, qfs[static_cast<size_t>(t)]);
+    if (check_due) check(t, qfs[static_cast<size_t>(t)]);
     collect_cpu[static_cast<size_t>(t)] += threadCpu() - c0;
   };
+  auto checkRate = [&] {
+    long long w = 0;
+    for (long long x : check_wins) w += x;
+    return static_cast<double>(w) / static_cast<double>(std::max<size_t>(1, check_set.size()));
+  };
+  MlpParams best;
+  double best_check = -1.0;
+  long long next_check = tc.check_every > 0 ? std::max(tc.check_from, tc.check_every) : -1;
   std::unique_ptr<Pool> pool;
   if (threads > 0) pool = std::make_unique<Pool>(threads, work);
 
@@ -281,6 +314,8 @@ DeepTrainResult trainDeep(const DeepSetup& setup, const std::function<void(const
       want = static_cast<long long>(std::floor(static_cast<double>(decisions - dq.learning_starts) / dq.train_every)) + 1;
     }
     const long long todo = std::max(0LL, want - learner.updates());
+    check_due = next_check >= 0 && decisions >= next_check;
+    const long long snapshot_decisions = decisions;
     if (pool) pool->start();
     else work(0);
     // the learner, beside the collectors, on the memory as it was at the end of the last round
@@ -329,6 +364,22 @@ DeepTrainResult trainDeep(const DeepSetup& setup, const std::function<void(const
       }
     }
     ++sum.rounds;
+    if (check_due) {
+      const double rate = checkRate();
+      sum.checks.emplace_back(snapshot_decisions, rate);
+      if (rate > best_check) {
+        best_check = rate;
+        best = snapshot;
+        sum.kept_decisions = snapshot_decisions;
+      }
+      while (next_check <= decisions) next_check += tc.check_every;
+      if (progress) {
+        std::ostringstream os;
+        os << std::fixed << std::setprecision(3) << "deep: check at " << snapshot_decisions << " decisions: greedy success "
+           << rate << " (best " << best_check << " at " << sum.kept_decisions << ")";
+        progress(os.str());
+      }
+    }
     snapshot = learner.params();
     const double now = elapsed();
     if (progress && now - last_progress >= tc.progress_interval) {
@@ -347,6 +398,19 @@ DeepTrainResult trainDeep(const DeepSetup& setup, const std::function<void(const
   }
   pool.reset();
   res.net = snapshot;
+  if (tc.check_every > 0) {  // the last network competes too
+    QFunction q(snapshot);
+    for (int t = 0; t < nt; ++t) check(t, q);
+    const double rate = checkRate();
+    sum.checks.emplace_back(decisions, rate);
+    if (rate > best_check) {
+      best_check = rate;
+      sum.kept_decisions = -1;
+    } else {
+      res.net = best;
+    }
+    sum.kept_check = best_check;
+  }
   sum.decisions = decisions;
   sum.updates = learner.updates();
   sum.wall_s = elapsed();

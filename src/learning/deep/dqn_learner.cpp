@@ -5,7 +5,11 @@
 #include <torch/optim.h>
 #include <torch/utils.h>
 
+#include <condition_variable>
 #include <cstring>
+#include <functional>
+#include <mutex>
+#include <thread>
 #include <limits>
 #include <stdexcept>
 
@@ -87,6 +91,67 @@ MlpParams export_(QNet& n) {
 }
 }  // namespace
 
+/** One thread that runs a job handed to it, and waits to be handed the next. */
+class Helper {
+ public:
+  Helper() : thread_([this] { loop(); }) {}
+  ~Helper() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void run(std::function<void()> job) {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      job_ = std::move(job);
+      busy_ = true;
+      error_ = nullptr;
+    }
+    cv_.notify_all();
+  }
+  void wait() {
+    std::unique_lock<std::mutex> l(m_);
+    done_.wait(l, [this] { return !busy_; });
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void loop() {
+    setTorchThreads(1);
+    while (true) {
+      std::function<void()> job;
+      {
+        std::unique_lock<std::mutex> l(m_);
+        cv_.wait(l, [this] { return quit_ || (busy_ && job_); });
+        if (quit_) return;
+        job = std::move(job_);
+        job_ = nullptr;
+      }
+      std::exception_ptr err;
+      try {
+        job();
+      } catch (...) {
+        err = std::current_exception();
+      }
+      {
+        std::lock_guard<std::mutex> l(m_);
+        busy_ = false;
+        error_ = err;
+      }
+      done_.notify_all();
+    }
+  }
+  std::mutex m_;
+  std::condition_variable cv_, done_;
+  std::function<void()> job_;
+  bool busy_ = false, quit_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
 struct DqnLearner::Impl {
   DqnConfig c;
   int inputs;
@@ -94,28 +159,53 @@ struct DqnLearner::Impl {
   std::unique_ptr<torch::optim::Adam> opt;
   torch::Tensor mask_add;  // 0 for allowed actions, -inf for the others (1 x actions)
   long long updates = 0;
+  // with two threads: replicas of both networks for the batch's second half, and their thread
+  std::shared_ptr<QNet> online2, target2;
+  std::unique_ptr<Helper> helper;
+  long long target_version = 0, replica_target_version = -1;
+
+  void syncReplica() {
+    torch::NoGradGuard g;
+    auto src = online->parameters();
+    auto dst = online2->parameters();
+    for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+    if (replica_target_version != target_version) {
+      auto ts = target->parameters();
+      auto td = target2->parameters();
+      for (size_t i = 0; i < ts.size(); ++i) td[i].copy_(ts[i]);
+      replica_target_version = target_version;
+    }
+  }
 
   void copyTarget() {
     torch::NoGradGuard g;
     auto src = online->parameters();
     auto dst = target->parameters();
     for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+    ++target_version;
   }
   void softTarget(double tau) {
     torch::NoGradGuard g;
     auto src = online->parameters();
     auto dst = target->parameters();
     for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(1.0 - tau).add_(src[i], tau);
+    ++target_version;
   }
 };
 
-DqnLearner::DqnLearner(const NetworkConfig& net, const DqnConfig& dqn, int inputs, uint64_t seed) : impl_(new Impl) {
+DqnLearner::DqnLearner(const NetworkConfig& net, const DqnConfig& dqn, int inputs, uint64_t seed, int threads)
+    : impl_(new Impl) {
   impl_->c = dqn;
   impl_->inputs = inputs;
   torch::manual_seed(seed);
   impl_->online = std::make_shared<QNet>(inputs, net.hiddenSizes(), net.dueling);
   impl_->target = std::make_shared<QNet>(inputs, net.hiddenSizes(), net.dueling);
   impl_->copyTarget();
+  if (threads > 1) {
+    impl_->online2 = std::make_shared<QNet>(inputs, net.hiddenSizes(), net.dueling);
+    impl_->target2 = std::make_shared<QNet>(inputs, net.hiddenSizes(), net.dueling);
+    impl_->helper = std::make_unique<Helper>();
+  }
   impl_->opt = std::make_unique<torch::optim::Adam>(impl_->online->parameters(),
                                                     torch::optim::AdamOptions(dqn.lr).eps(dqn.adam_eps));
   const unsigned mask = dqn.actionMask();
@@ -127,44 +217,82 @@ DqnLearner::DqnLearner(const NetworkConfig& net, const DqnConfig& dqn, int input
 
 DqnLearner::~DqnLearner() = default;
 
-UpdateStats DqnLearner::update(const ReplayBatch& b, std::vector<float>* td_error) {
-  Impl& m = *impl_;
-  const int64_t n = b.size, d = b.dim;
-  auto f32 = [](const std::vector<float>& v, std::vector<int64_t> shape) {
-    return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32);
+namespace {
+/** The loss of rows [r0, r1) of a batch of n, summed and divided by n (so that the halves add up to the
+ *  batch's mean), back-propagated into `online`'s gradients; the rows' TD errors go to td[r0..r1). */
+struct HalfResult {
+  double loss = 0.0, q_sum = 0.0;
+};
+HalfResult halfLoss(QNet& online, QNet& target, const DqnConfig& c, const torch::Tensor& mask_add,
+                    const ReplayBatch& b, int64_t r0, int64_t r1, float* td_out) {
+  const int64_t n = r1 - r0, d = b.dim;
+  auto f32 = [&](const std::vector<float>& v, int64_t width) {
+    return torch::from_blob(const_cast<float*>(v.data()) + r0 * width, {n, width}, torch::kFloat32);
   };
-  const torch::Tensor obs = f32(b.obs, {n, d});
-  const torch::Tensor next = f32(b.next_obs, {n, d});
-  const torch::Tensor ret = f32(b.ret, {n});
-  const torch::Tensor disc = f32(b.discount, {n});
-  const torch::Tensor weight = f32(b.weight, {n});
-  const torch::Tensor act = torch::from_blob(const_cast<int64_t*>(b.action.data()), {n, 1}, torch::kInt64);
-
+  const torch::Tensor obs = f32(b.obs, d);
+  const torch::Tensor next = f32(b.next_obs, d);
+  const torch::Tensor ret = f32(b.ret, 1).squeeze(1);
+  const torch::Tensor disc = f32(b.discount, 1).squeeze(1);
+  const torch::Tensor weight = f32(b.weight, 1).squeeze(1);
+  const torch::Tensor act = torch::from_blob(const_cast<int64_t*>(b.action.data()) + r0, {n, 1}, torch::kInt64);
   torch::Tensor y;
   {
     torch::NoGradGuard g;
-    const torch::Tensor qt = m.target->forward(next);
-    torch::Tensor pick;
-    if (m.c.double_q) {
-      pick = (m.online->forward(next) + m.mask_add).argmax(1, true);
-    } else {
-      pick = (qt + m.mask_add).argmax(1, true);
-    }
+    const torch::Tensor qt = target.forward(next);
+    const torch::Tensor pick = ((c.double_q ? online.forward(next) : qt) + mask_add).argmax(1, true);
     y = ret + disc * qt.gather(1, pick).squeeze(1);
   }
-  const torch::Tensor q = m.online->forward(obs).gather(1, act).squeeze(1);
+  const torch::Tensor q = online.forward(obs).gather(1, act).squeeze(1);
   const torch::Tensor td = q - y;
   torch::Tensor per;
-  if (m.c.huber) {
+  if (c.huber) {
     const torch::Tensor a = td.abs();
-    const torch::Tensor quad = a.clamp_max(m.c.huber_delta);
-    per = 0.5 * quad * quad + m.c.huber_delta * (a - quad);
+    const torch::Tensor quad = a.clamp_max(c.huber_delta);
+    per = 0.5 * quad * quad + c.huber_delta * (a - quad);
   } else {
     per = 0.5 * td * td;
   }
-  const torch::Tensor loss = (per * weight).mean();
-  m.opt->zero_grad();
+  const torch::Tensor loss = (per * weight).sum() / static_cast<double>(b.size);
   loss.backward();
+  HalfResult r;
+  r.loss = loss.item<double>();
+  r.q_sum = q.detach().sum().item<double>();
+  if (td_out) {
+    const torch::Tensor t = td.detach().contiguous();
+    std::memcpy(td_out, t.data_ptr<float>(), static_cast<size_t>(n) * sizeof(float));
+  }
+  return r;
+}
+
+void zeroGrads(QNet& n) {
+  for (auto& p : n.parameters()) {
+    if (p.grad().defined()) p.grad().zero_();
+  }
+}
+}  // namespace
+
+UpdateStats DqnLearner::update(const ReplayBatch& b, std::vector<float>* td_error) {
+  Impl& m = *impl_;
+  const int64_t n = b.size;
+  if (td_error) td_error->resize(static_cast<size_t>(n));
+  float* td = td_error ? td_error->data() : nullptr;
+  HalfResult r, r2;
+  zeroGrads(*m.online);
+  if (m.helper && n >= 2) {
+    // the second half of the batch on a replica, on the helper thread
+    const int64_t h = n / 2;
+    m.syncReplica();
+    zeroGrads(*m.online2);
+    m.helper->run([&] { r2 = halfLoss(*m.online2, *m.target2, m.c, m.mask_add, b, h, n, td ? td + h : nullptr); });
+    r = halfLoss(*m.online, *m.target, m.c, m.mask_add, b, 0, h, td);
+    m.helper->wait();
+    torch::NoGradGuard g;
+    auto mine = m.online->parameters();
+    auto theirs = m.online2->parameters();
+    for (size_t i = 0; i < mine.size(); ++i) mine[i].mutable_grad().add_(theirs[i].grad());
+  } else {
+    r = halfLoss(*m.online, *m.target, m.c, m.mask_add, b, 0, n, td);
+  }
   if (m.c.grad_clip > 0) torch::nn::utils::clip_grad_norm_(m.online->parameters(), m.c.grad_clip);
   m.opt->step();
   ++m.updates;
@@ -174,12 +302,8 @@ UpdateStats DqnLearner::update(const ReplayBatch& b, std::vector<float>* td_erro
     m.softTarget(m.c.tau);
   }
   UpdateStats s;
-  s.loss = loss.item<double>();
-  s.mean_q = q.detach().mean().item<double>();
-  if (td_error) {
-    const torch::Tensor t = td.detach().contiguous();
-    td_error->assign(t.data_ptr<float>(), t.data_ptr<float>() + n);
-  }
+  s.loss = r.loss + r2.loss;
+  s.mean_q = (r.q_sum + r2.q_sum) / static_cast<double>(n);
   return s;
 }
 

@@ -128,24 +128,34 @@ struct DeepTrainConfig {
   int seed = 1;                      //!< seeds the network, the scenarios, exploration and replay
   int envs = 8;                      //!< simulated robots collecting in lockstep (the result depends on it)
   int threads = 1;                   //!< threads stepping them beside the learner's (the result does not depend on it)
+  int learner_threads = 1;           //!< threads of a gradient step (2: the batch in halves; see DqnLearner)
   int round_decisions = 16;          //!< decisions per environment between two parameter hand-overs
   long long max_decisions = 1500000; //!< stop after this many decisions (all environments)
   double max_seconds = 600.0;        //!< [s] wall-time limit (a safety net; stop by decisions for reproducibility)
   int window = 100;                  //!< episodes in the moving success window
   double between_share = -1.0;       //!< share of training scenarios with the obstacle in the way (< 0: the simulator's)
   double progress_interval = 2.0;    //!< [s] between progress lines
+  long long check_every = 0;         //!< decisions between greedy checks of the network (0: none; the last network is kept)
+  long long check_from = 0;          //!< decisions before the first check
+  int check_episodes = 200;          //!< scenarios of a check (their own random stream, not an evaluation set)
+  double check_between_share = -1.0; //!< their share with the obstacle in the way (< 0: as training)
 
   template <class V>
   void visit(V& v) {
     v("seed", seed, 0, 2147483647, "random seed of the run");
     v("envs", envs, 1, 1024, "environments collecting in lockstep");
     v("threads", threads, 0, 64, "collector threads beside the learner (0: the learner's thread collects too)");
+    v("learner_threads", learner_threads, 1, 2, "threads of a gradient step (2: the batch split in halves)");
     v("round_decisions", round_decisions, 1, 100000, "decisions per environment per round");
     v("max_decisions", max_decisions, 1, 1e13, "decision limit of the run");
     v("max_seconds", max_seconds, 0.1, 1e7, "[s] wall-time limit");
     v("window", window, 1, 1000000, "episodes in the success window");
     v("between_share", between_share, -1.0, 1.0, "training share of obstacle-in-the-way scenarios (<0: sim's)");
     v("progress_interval", progress_interval, 0.0, 1e6, "[s] between progress lines");
+    v("check_every", check_every, 0, 1e13, "decisions between greedy checks (0: none, keep the last network)");
+    v("check_from", check_from, 0, 1e13, "decisions before the first check");
+    v("check_episodes", check_episodes, 1, 1000000, "scenarios per greedy check");
+    v("check_between_share", check_between_share, -1.0, 1.0, "their obstacle-in-the-way share (<0: training's)");
   }
 };
 

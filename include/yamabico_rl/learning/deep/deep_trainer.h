@@ -15,6 +15,10 @@
  *
  * The run ends at the first round boundary at or after max_decisions (or at the wall-time limit).
  * Gradient steps: after learning_starts decisions, one per train_every decisions collected.
+ * Checks (check_every > 0): from check_from decisions on, every check_every decisions, the network the
+ * collectors hold is run greedily on check_episodes scenarios of their own stream (seed, i, 21; the
+ * same ones each time), on the collectors' threads after their round; after the run the last network
+ * is checked too, and the result is the network with the best check (the earliest among equals).
  * Every episode's scenario, action sampling and sensor noise come from random streams seeded by
  * (seed, episode), episode = k * envs + e for environment e's k-th episode; the replay's sampling
  * and the network's initialisation from the seed.
@@ -64,6 +68,9 @@ struct DeepTrainSummary {
   double final_epsilon = 0.0;
   bool stopped_by_time = false;
   double load_average = 0.0;      //!< 1-minute load average at the end (the machine's other work)
+  std::vector<std::pair<long long, double>> checks;  //!< (decisions, greedy success) of each check
+  long long kept_decisions = -1;  //!< decisions when the kept network was handed out (-1: the last one)
+  double kept_check = -1.0;       //!< its check's success rate (-1: no checks)
 };
 
 struct DeepTrainResult {

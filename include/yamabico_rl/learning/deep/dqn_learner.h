@@ -33,8 +33,13 @@ struct UpdateStats {
 
 class DqnLearner {
  public:
-  /** @brief A fresh network for `inputs` inputs, initialised from `seed` (libtorch's default init). */
-  DqnLearner(const NetworkConfig& net, const DqnConfig& dqn, int inputs, uint64_t seed);
+  /**
+   * @brief A fresh network for `inputs` inputs, initialised from `seed` (libtorch's default init).
+   * With threads = 2 each step's batch is split in halves, the second half's loss and gradient computed
+   * on a replica of the networks on a second thread and added (the same step up to float rounding:
+   * deterministic for a thread count, not equal across counts).
+   */
+  DqnLearner(const NetworkConfig& net, const DqnConfig& dqn, int inputs, uint64_t seed, int threads = 1);
   ~DqnLearner();
   DqnLearner(const DqnLearner&) = delete;
   DqnLearner& operator=(const DqnLearner&) = delete;
