@@ -28,6 +28,7 @@ dqn:
   huber: true                 # Huber loss (false: squared error)
   huber_delta: 1.0            # Huber threshold
   lr: 0.0005                  # Adam learning rate
+  lr_end: -1.0                # < 0: lr throughout; else the rate falls linearly to lr_end over train/max_decisions
   adam_eps: 0.0001            # Adam epsilon
   grad_clip: 10.0             # largest gradient norm (0: no clipping)
   batch: 64                   # transitions per gradient step

@@ -42,6 +42,13 @@ void saveDeepPolicy(const std::string& dir, const DeepModel& model, const std::s
   makeDirectories(dir);
   const std::string bytes = encodeModel(model);
   writeFileAtomically(dir + "/config.yaml", model.config_yaml);
+  std::ostringstream layout;
+  layout << "# The network's inputs in order: name, then offset and scale (input = (value - offset) / scale).\n";
+  for (int i = 0; i < model.layout.size(); ++i) {
+    const size_t k = static_cast<size_t>(i);
+    layout << i << " " << model.layout.names[k] << " " << model.layout.offset[k] << " " << model.layout.scale[k] << "\n";
+  }
+  writeFileAtomically(dir + "/layout.txt", layout.str());
   if (!curve_csv.empty()) writeFileAtomically(dir + "/learning_curve.csv", curve_csv);
   if (!summary_json.empty()) {
     nlohmann::json j = nlohmann::json::parse(summary_json);

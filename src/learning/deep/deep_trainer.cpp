@@ -316,6 +316,10 @@ DeepTrainResult trainDeep(const DeepSetup& setup, const std::function<void(const
     const long long todo = std::max(0LL, want - learner.updates());
     check_due = next_check >= 0 && decisions >= next_check;
     const long long snapshot_decisions = decisions;
+    if (dq.lr_end >= 0.0) {
+      const double f = std::min(1.0, static_cast<double>(decisions) / static_cast<double>(tc.max_decisions));
+      learner.setLearningRate(dq.lr + f * (dq.lr_end - dq.lr));
+    }
     if (pool) pool->start();
     else work(0);
     // the learner, beside the collectors, on the memory as it was at the end of the last round

@@ -309,6 +309,10 @@ UpdateStats DqnLearner::update(const ReplayBatch& b, std::vector<float>* td_erro
 
 long long DqnLearner::updates() const { return impl_->updates; }
 
+void DqnLearner::setLearningRate(double lr) {
+  for (auto& g : impl_->opt->param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+}
+
 MlpParams DqnLearner::params() const { return export_(*impl_->online); }
 MlpParams DqnLearner::targetParams() const { return export_(*impl_->target); }
 

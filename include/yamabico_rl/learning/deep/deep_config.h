@@ -70,6 +70,7 @@ struct DqnConfig {
   bool huber = true;               //!< Huber loss (false: squared error)
   double huber_delta = 1.0;        //!< Huber threshold
   double lr = 5e-4;                //!< Adam learning rate
+  double lr_end = -1.0;            //!< < 0: lr throughout; else the rate falls linearly to it over the run's decisions
   double adam_eps = 1e-4;          //!< Adam epsilon
   double grad_clip = 10.0;         //!< max gradient norm (0: no clipping)
   int batch = 64;                  //!< transitions per gradient step
@@ -98,6 +99,7 @@ struct DqnConfig {
     v("huber", huber, 0, 1, "Huber loss (false: squared error)");
     v("huber_delta", huber_delta, 1e-6, 1e6, "Huber threshold");
     v("lr", lr, 1e-8, 1.0, "Adam learning rate");
+    v("lr_end", lr_end, -1.0, 1.0, "<0: constant lr; else lr falls linearly to this over max_decisions");
     v("adam_eps", adam_eps, 1e-12, 1.0, "Adam epsilon");
     v("grad_clip", grad_clip, 0.0, 1e6, "max gradient norm (0: none)");
     v("batch", batch, 1, 65536, "transitions per gradient step");

@@ -8,6 +8,7 @@
  *                         trained under; written last, atomically: the commit point, and the one file
  *                         the loader reads;
  *   - config.yaml         a copy of that configuration, for reading (sections sim, tracker, deep);
+ *   - layout.txt          the network's inputs (name, offset, scale), for reading;
  *   - summary.json        the training summary, naming the model's hash ("model");
  *   - learning_curve.csv  one row per training episode.
  * The loader rebuilds the perception from the model's configuration and refuses the model when the
@@ -39,8 +40,9 @@ bool isDeepPolicyDir(const std::string& dir);
 DeepModel makeModel(const DeepTrainResult& r, const DeepSetup& setup);
 
 /**
- * @brief Writes a deep policy directory (created when missing): config.yaml, learning_curve.csv,
- * summary.json (with the model's hash), then the model. `summary_json` is a JSON object.
+ * @brief Writes a deep policy directory (created when missing): config.yaml, layout.txt,
+ * learning_curve.csv (when `curve_csv` is not empty), summary.json (with the model's hash; when
+ * `summary_json`, a JSON object, is not empty), then the model, each atomically.
  */
 void saveDeepPolicy(const std::string& dir, const DeepModel& model, const std::string& summary_json,
                     const std::string& curve_csv);

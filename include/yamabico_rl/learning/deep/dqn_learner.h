@@ -46,6 +46,8 @@ class DqnLearner {
 
   /** @brief One gradient step; the batch's TD errors go to `td_error` (for the priorities). */
   UpdateStats update(const ReplayBatch& batch, std::vector<float>* td_error = nullptr);
+  /** @brief Sets Adam's learning rate for the following steps. */
+  void setLearningRate(double lr);
   /** @brief Gradient steps done. */
   long long updates() const;
   /** @brief The online network's weights. */
