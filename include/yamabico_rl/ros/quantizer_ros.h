@@ -8,9 +8,10 @@
  * the header of the array it came from, one state per array. Health on /diagnostics: input rate,
  * share of near-zone states, invalid and clamped readings, dropped arrays.
  *
- * Private parameters: map_file (required), expected_nodes, near_threshold, first_sonar,
- * min_rate, max_rate (config/quantizer.yaml documents each). A missing or bad map stops the node at
- * start-up with a message saying how to make one.
+ * Private parameters: policy or map_file (one of them), expected_nodes, near_threshold, first_sonar,
+ * min_rate, max_rate (config/quantizer.yaml documents each). With `policy` the node runs the map that policy
+ * directory names (learning::policyMapFile), the one the policy was made with. A missing or bad map stops
+ * the node at start-up with a message saying how to make one.
  */
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
@@ -22,13 +23,16 @@
 
 #include "yamabico_rl/SonarArray.h"
 #include "yamabico_rl/SonarState.h"
+#include "yamabico_rl/ros/conversions.h"
+#include "yamabico_rl/ros/diagnostics.h"
 #include "yamabico_rl/sonar/sonar_state.h"
 
 namespace yamabico_rl {
 
 /** @brief Parameters of the node (the zone split's own are sonar::QuantizerConfig). */
 struct QuantizerRosConfig {
-  std::string map_file;        //!< Kohonen map file (yamabico_som train); required
+  std::string policy;          //!< policy directory whose map to run (its commit file names it); or map_file
+  std::string map_file;        //!< Kohonen map file (yamabico_som train), when no policy is given
   int expected_nodes = 0;      //!< refuse a map with another node count (96 for the paper's 2464 states); 0 = any
   double min_rate = 1.0;       //!< [Hz] input rate below this is a diagnostics warning
   double max_rate = 1000.0;    //!< [Hz] input rate above this is a diagnostics warning
@@ -36,7 +40,8 @@ struct QuantizerRosConfig {
 
   template <class V>
   void visit(V& v) {
-    v("map_file", map_file, 0, 0, "Kohonen map file (make one with ./yamabico som train)");
+    v("policy", policy, 0, 0, "policy directory whose map to run (instead of map_file)");
+    v("map_file", map_file, 0, 0, "Kohonen map file (make one with ./yamabico som train), without a policy");
     v("expected_nodes", expected_nodes, 0, 1000000, "required node count of the map, 0 = any");
     v("min_rate", min_rate, 0.0, 1e6, "[Hz] lowest healthy input rate");
     v("max_rate", max_rate, 0.0, 1e6, "[Hz] highest healthy input rate");
@@ -44,12 +49,7 @@ struct QuantizerRosConfig {
   }
 };
 
-/** @brief The message of a quantized state; @p header is the input's. */
-SonarState toMsg(const sonar::SonarState& s, const std::array<double, sonar::kFrontSonars>& used,
-                 int state_count, const std_msgs::Header& header);
 
-/** @brief The 7 front readings [m] of an array, or false when it holds too few ranges. */
-bool frontRanges(const SonarArray& msg, int first_sonar, std::array<double, sonar::kFrontSonars>& out);
 
 /** @brief How to make a map, appended to every map loading error. */
 std::string howToMakeAMap(const std::string& path);
@@ -77,10 +77,9 @@ class QuantizerRos {
   ros::Subscriber sub_;
   ros::Publisher pub_;
   ros::Publisher zone_pub_;  //!< sonar/zone_markers (visualization_msgs/MarkerArray), only while subscribed
-  diagnostic_updater::Updater updater_;
+  NodeDiagnostics diagnostics_;
   double freq_min_ = 0.0, freq_max_ = 0.0;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> input_rate_;
-  ros::WallTimer diag_timer_;
 
   // Counters: since start and since the last diagnostics report.
   struct Counts {
