@@ -2,6 +2,10 @@
 # trainer, the online agent of q_policy (yamabico_learning, ROS-free); the q_policy node; the tools train,
 # evaluate and policy, and the Python tools analyze and policy_search; their tests.
 file(GLOB YAMABICO_LEARNING_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/learning/*.cpp)
+# The deep policy kind's acting side (no libtorch; its training is yamabico_deep, cmake/deep.cmake).
+foreach(f deep_config deep_env deep_policy deep_setup model_file observation_encoder q_function replay)
+  list(APPEND YAMABICO_LEARNING_SRC ${PROJECT_SOURCE_DIR}/src/learning/deep/${f}.cpp)
+endforeach()
 yamabico_add_core_library(yamabico_learning ${YAMABICO_LEARNING_SRC}
                           LIBS yamabico_sim_core yamabico_vision yamabico_sonar Threads::Threads)
 

@@ -28,6 +28,10 @@ OnlineAgent::OnlineAgent(const OnlineAgentConfig& config, std::unique_ptr<Policy
       log_(config.window, config.learn ? config.target_success : 1.0, config.learn ? config.max_episodes : 0) {
   if (!policy_) throw std::invalid_argument("OnlineAgent: no policy");
   c_.learning.check();
+  if (c_.learn && !policy_->learnsOnline()) {
+    throw std::invalid_argument("a " + policy_->kind() + " policy does not learn online: run it in execute mode (train it "
+                                "with ./yamabico train --learner " + policy_->kind() + ")");
+  }
   policy_->configure(c_.learning);
   policy_->checkFits(space_);
   temperature_ = c_.learn ? 0.0 : c_.execute_temperature;
@@ -65,6 +69,11 @@ Observation OnlineAgent::observation(const AgentStep& step) const {
   o.vision = step.vision;
   o.sonar = step.sonar;
   o.state = step.state;
+  o.detection = current_vision_.detection;
+  o.detection.visible = current_vision_.visible;
+  o.detection.cx_norm = current_vision_.cx_norm;
+  o.detection.size_measure = current_vision_.size_measure;
+  o.front_ranges = current_sonar_.front_ranges;
   return o;
 }
 
@@ -189,6 +198,8 @@ void OnlineAgent::pump(std::vector<AgentStep>& out) {
     any_released_ = true;
     released_stamp_ = t;
     ++counters_.states;
+    current_vision_ = v;
+    current_sonar_ = s;
     if (approx_end_pending_) {
       approx_end_pending_ = false;
       first(st);
@@ -255,6 +266,8 @@ void OnlineAgent::release(Stamp t, size_t k, const VisionInput& v, const SonarIn
     return;
   }
   ++counters_.states;
+  current_vision_ = v;
+  current_sonar_ = s;
   if (role == AgentStep::Role::kTerminal) {
     terminal(st, ev->second);
   } else if (boundary) {
@@ -282,6 +295,8 @@ void OnlineAgent::lateEvent(const EpisodeInput& e, std::vector<AgentStep>& out) 
   AgentStep st = makeStep(AgentStep::Role::kTerminal, released_stamp_, undo_.valid ? undo_.state : last_state_,
                           last_vision_, released_sonar_[0]);
   const int sent = undo_.valid ? undo_.sent : -1;
+  current_vision_ = released_vision_[0];
+  current_sonar_ = released_sonar_[0];
   terminal(st, e);
   out.push_back(st);
   // The robot already executes the command sent: it is the next episode's first decision.
@@ -294,6 +309,8 @@ void OnlineAgent::lateEvent(const EpisodeInput& e, std::vector<AgentStep>& out) 
     const int vis = visionState(released_vision_[1]);
     AgentStep f = makeStep(AgentStep::Role::kDecide, released_stamp_, space_.index(vis, released_sonar_[1].state), vis,
                            released_sonar_[1]);
+    current_vision_ = released_vision_[1];
+    current_sonar_ = released_sonar_[1];
     first(f);
     last_state_ = f.state;
     last_vision_ = vis;

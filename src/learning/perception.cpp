@@ -23,6 +23,7 @@ const Observation& Perception::observe(const cv::Mat& bgr, const std::vector<dou
   if (static_cast<int>(ranges.size()) < first + sonar::kFrontSonars) {
     throw std::invalid_argument("perception needs at least " + std::to_string(first + sonar::kFrontSonars) + " sonar ranges");
   }
+  for (int i = 0; i < sonar::kFrontSonars; ++i) obs_.front_ranges[static_cast<size_t>(i)] = ranges[static_cast<size_t>(first + i)];
   obs_.sonar_state = quantizer_.quantize(ranges.data() + first);
   obs_.sonar = obs_.sonar_state.state;
   obs_.state = space_.index(obs_.vision, obs_.sonar);
@@ -70,6 +71,7 @@ Observation representativeObservation(const StateSpace& space, const sonar::Sona
       if ((code >> i) & 1) o.ranges[static_cast<size_t>(first + i)] = quantizer.config().near_threshold / 2;
     }
   }
+  for (int i = 0; i < sonar::kFrontSonars; ++i) o.front_ranges[static_cast<size_t>(i)] = o.ranges[static_cast<size_t>(first + i)];
   o.sonar_state = quantizer.quantize(o.ranges.data() + first);
   return o;
 }

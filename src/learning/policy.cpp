@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "yamabico_rl/common/atomic_file.h"
+#include "yamabico_rl/learning/deep/deep_policy.h"
 #include "yamabico_rl/learning/table_policy.h"
 #include "yamabico_rl/sonar/som_file.h"
 
@@ -26,7 +27,7 @@ std::vector<std::string> listDir(const std::string& dir) {
 
 struct Registry {
   std::mutex mutex;
-  std::vector<PolicyKind> kinds{tablePolicyKind()};
+  std::vector<PolicyKind> kinds{tablePolicyKind(), deep::deepPolicyKind()};
 };
 
 Registry& registry() {

@@ -174,6 +174,20 @@ learning::VisionInput toVisionInput(const TargetObservation& m) {
   v.cx_norm = m.cx_norm;
   v.size_measure = m.size_measure;
   v.state = m.state;
+  vision::Detection& d = v.detection;
+  d.visible = m.visible;
+  d.image_width = static_cast<int>(m.image_width);
+  d.image_height = static_cast<int>(m.image_height);
+  d.cx = m.cx;
+  d.cy = m.cy;
+  d.bbox = cv::Rect(m.bbox_x, m.bbox_y, m.bbox_width, m.bbox_height);
+  d.area = m.area;
+  d.size_height = m.size_height;
+  d.size_measure = m.size_measure;
+  d.cx_norm = m.cx_norm;
+  d.cy_norm = m.cy_norm;
+  d.area_norm = m.area_norm;
+  d.bbox_norm = cv::Rect2d(m.bbox_x_norm, m.bbox_y_norm, m.bbox_width_norm, m.bbox_height_norm);
   return v;
 }
 
@@ -182,6 +196,11 @@ learning::SonarInput toSonarInput(const SonarState& m) {
   s.stamp = toStamp(m.header.stamp);
   s.state = m.state;
   s.zone = m.zone;
+  // The front ranges after the quantizer's rules; a reading it found invalid (NaN, negative) is NaN here, as
+  // read (a deep policy takes it as no echo and counts it), not the 0 m the quantizer took it for.
+  for (size_t i = 0; i < s.front_ranges.size(); ++i) {
+    s.front_ranges[i] = ((m.invalid_mask >> i) & 1u) ? NAN : static_cast<double>(m.ranges[i]);
+  }
   return s;
 }
 
@@ -222,7 +241,7 @@ PolicyStatus toStatusMsg(const learning::AgentStep& st, const learning::OnlineAg
   obs.sonar = st.sonar;
   obs.state = st.state;
   double q[learning::kNumActions];
-  policy.actionValues(obs, q);
+  if (!agent.lastActionValues(q)) policy.actionValues(obs, q);
   const learning::EpisodeLog& log = agent.log();
   const learning::AgentCounters& c = agent.counters();
   PolicyStatus m;
@@ -267,7 +286,7 @@ visualization_msgs::Marker policyMarker(const learning::AgentStep& st, const lea
   obs.sonar = st.sonar;
   obs.state = st.state;
   double q[learning::kNumActions];
-  policy.actionValues(obs, q);
+  if (!agent.lastActionValues(q)) policy.actionValues(obs, q);
   const unsigned allowed = policy.actionMask();
   visualization_msgs::Marker mk;
   mk.header.stamp = toRosTime(st.stamp);

@@ -1,6 +1,7 @@
 #pragma once
-// The deep tools' shared command line: --set KEY=VALUE overrides of config/deep.yaml, and the setup
-// they run on (sim.yaml and tracker.yaml of --config-dir, the learner's --config).
+// The deep learner's command line (train --learner deep, bench deep): --set KEY=VALUE overrides of
+// config/deep.yaml, and the setup they run on (sim.yaml, tracker.yaml, quantizer.yaml of --config-dir, the
+// learner's --config).
 #include <cstring>
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ inline std::vector<char*> takeSets(int argc, char** argv, std::vector<std::strin
   return rest;
 }
 
-/** @brief The deep setup from --config-dir (sim.yaml, tracker.yaml) and --config (deep.yaml) with the overrides. */
+/** @brief The deep setup from --config-dir (sim.yaml, tracker.yaml, quantizer.yaml) and --config (deep.yaml) with the overrides. */
 inline learning::deep::DeepSetup loadDeepSetup(const Args& args, const std::vector<std::string>& sets) {
   const std::string config_dir = args.str("config-dir", shareDir() + "/config");
   const std::string deep_yaml = args.str("config", config_dir + "/deep.yaml");
@@ -52,6 +53,7 @@ inline learning::deep::DeepSetup loadDeepSetup(const Args& args, const std::vect
   loadYamlParams(config_dir + "/sim.yaml", setup.sim);
   setup.sim.check();
   loadYamlParams(config_dir + "/tracker.yaml", setup.tracker);
+  loadYamlParams(config_dir + "/quantizer.yaml", setup.quantizer, /*allow_unknown=*/true);
   readYamlParams(root, setup.deep, deep_yaml + (sets.empty() ? "" : " with --set"));
   setup.deep.check();
   return setup;

@@ -1,12 +1,17 @@
 // yamabico_train: the paper's whole procedure in one process (learning::train): exploration ->
-// Kohonen map -> Q-learning, until the success rate exceeds the target. Writes a policy directory.
+// Kohonen map -> Q-learning, until the success rate exceeds the target; or, with --learner deep, the deep
+// Q-learner from scratch (learning::deep::trainDeep). Writes a policy directory.
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "deep_cli.h"
 #include "yamabico_rl/common/atomic_file.h"
+#include "yamabico_rl/learning/deep/deep_policy.h"
+#include "yamabico_rl/learning/deep/deep_trainer.h"
+#include "yamabico_rl/sonar/som_file.h"
 #include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/train_setup.h"
 #include "yamabico_rl/learning/trainer.h"
@@ -14,20 +19,121 @@
 using namespace yamabico_rl;
 
 static const char* kUsage =
-    "usage: yamabico train [--seed S] [--out DIR] [--config TRAIN_YAML] [--workers W] [--batch B]\n"
-    "                      [--max-seconds S] [--max-episodes N] [--config-dir DIR]\n"
+    "usage: yamabico train [--learner table|deep] [--seed S] [--out DIR] [--config FILE] [--config-dir DIR]\n"
+    "                      [--max-seconds S]\n"
+    "       table (default): [--workers W] [--batch B] [--max-episodes N]\n"
+    "       deep: [--envs E] [--threads T] [--max-decisions N] [--map MAP] [--init DIR] [--set KEY=VALUE]...\n"
     "  --out DIR         policy directory to write (default: policy)\n"
+    "  --config FILE     the learner's parameters (default: config/train.yaml; deep: config/deep.yaml)\n"
+    "  --config-dir DIR  where sim.yaml, tracker.yaml, quantizer.yaml, som.yaml are read (default: the package's)\n"
+    "  table: the paper's procedure (exploration, Kohonen map, Q-learning over the 2,464 states)\n"
     "  --workers W       threads running a batch's episodes (the table does not depend on W)\n"
     "  --batch B         episodes per batch on a frozen table (0: W; 1: every decision updates at once)\n"
-    "  --config FILE     trainer parameters (default: config/train.yaml)\n"
-    "  --config-dir DIR  where sim.yaml, tracker.yaml, quantizer.yaml, som.yaml are read (default: the package's)\n";
+    "  deep: the deep Q-learner over the robot's own readings (docs/DEEP.md)\n"
+    "  --envs E          simulated robots collecting in lockstep (the result depends on E)\n"
+    "  --threads T       collector threads beside the learner (the result does not depend on T)\n"
+    "  --map MAP         the Kohonen map the sonar_quantizer runs beside the policy (default: config/maps/default_12x8.map)\n"
+    "  --init DIR        start from that deep policy's weights (same layout and network)\n"
+    "  --set KEY=VALUE   override one key of deep.yaml (e.g. dqn/n_step=20); repeatable\n";
 
 static volatile bool g_stop = false;
 static void onSignal(int) { g_stop = true; }
 
+namespace {
+
+/** The deep Q-learner from scratch; the JSON last line has the table trainer's keys. */
+int trainDeepPolicy(const cli::Args& args, const std::vector<std::string>& sets) {
+  namespace deep = learning::deep;
+  for (const char* table_only : {"workers", "batch", "max-episodes"}) {
+    if (args.has(table_only)) throw cli::UsageError(std::string("--") + table_only + " is the table's; see --help");
+  }
+  deep::DeepSetup setup = cli::loadDeepSetup(args, sets);
+  deep::DeepTrainConfig& t = setup.deep.train;
+  if (args.has("seed")) t.seed = static_cast<int>(args.integer("seed", 1));
+  if (args.has("envs")) t.envs = static_cast<int>(args.integer("envs", 8));
+  if (args.has("threads")) t.threads = static_cast<int>(args.integer("threads", 1));
+  if (args.has("max-decisions")) t.max_decisions = args.integer("max-decisions", 1);
+  if (args.has("max-seconds")) t.max_seconds = args.number("max-seconds", 600);
+  setup.deep.check();
+  const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
+  const sonar::KohonenMap map = sonar::loadSomMap(args.str("map", config_dir + "/maps/default_12x8.map"));
+  const std::string out = args.str("out", "policy");
+  makeDirectories(out);  // a bad --out fails now, not after the run
+  std::unique_ptr<deep::MlpParams> init;
+  if (args.has("init")) {
+    const learning::LoadedPolicy p = learning::loadPolicy(args.str("init"));
+    const auto* d = dynamic_cast<const deep::DeepPolicy*>(p.policy.get());
+    if (!d) throw cli::UsageError("--init " + args.str("init") + " is not a deep policy");
+    init = std::make_unique<deep::MlpParams>(d->model().net);
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+
+  const deep::DeepTrainResult r =
+      deep::trainDeep(setup, [](const std::string& line) { std::cerr << line << std::endl; }, &g_stop, init.get());
+  const deep::DeepTrainSummary& s = r.summary;
+  nlohmann::json checks = nlohmann::json::array();
+  for (const auto& c : s.checks) checks.push_back({c.first, c.second});
+  const nlohmann::json summary{{"kind", "deep"},
+                               {"episodes", s.episodes},
+                               {"decisions", s.decisions},
+                               {"steps", s.steps},
+                               {"updates", s.updates},
+                               {"wall_s", s.wall_s},
+                               {"cpu_s", s.cpu_s},
+                               {"collect_cpu_s", s.collect_s},
+                               {"learn_cpu_s", s.learn_s},
+                               {"steps_per_s", s.steps_per_s},
+                               {"updates_per_s", s.updates_per_s},
+                               {"success_rate", s.success_rate},
+                               {"best_success_rate", s.best_success_rate},
+                               {"last_loss", s.last_loss},
+                               {"final_exploration", s.final_epsilon},
+                               {"stopped_by_time", s.stopped_by_time},
+                               {"load_average", s.load_average},
+                               {"inputs", r.layout.size()},
+                               {"parameters", r.net.parameterCount()},
+                               {"seed", t.seed},
+                               {"envs", t.envs},
+                               {"threads", t.threads},
+                               {"checks", checks},
+                               {"kept_decisions", s.kept_decisions},
+                               {"kept_check", s.kept_check}};
+  const deep::DeepPolicy policy(deep::makeModel(r, setup), map);
+  writeFileAtomically(out + "/learning_curve.csv", deep::curveCsv(r.curve));
+  const std::string plot = cli::shareDir() + "/../../lib/yamabico_rl/yamabico_plot";
+  struct stat st;
+  if (stat(plot.c_str(), &st) == 0) {
+    const std::string cmd = "'" + plot + "' '" + out + "/learning_curve.csv' --out '" + out + "/learning_curve.png' >/dev/null";
+    if (std::system(cmd.c_str()) != 0) std::cerr << "train: could not draw learning_curve.png\n";
+  }
+  // The policy last: whoever waits for its commit file finds the whole directory.
+  policy.save(out, "", summary.dump(2) + "\n");
+  nlohmann::json last{{"episodes", s.episodes}, {"steps", s.steps}, {"wall_s", s.wall_s},
+                      {"success_rate", s.success_rate}, {"best_success_rate", s.best_success_rate},
+                      {"steps_per_s", s.steps_per_s}, {"reached_target", !s.stopped_by_time}, {"policy", out},
+                      {"learner", "deep"}, {"decisions", s.decisions}, {"updates", s.updates},
+                      {"load_average", s.load_average}, {"kept_check", s.kept_check}};
+  std::cout << last.dump() << "\n";
+  return s.stopped_by_time ? 3 : 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  std::vector<std::string> sets;  // --set KEY=VALUE may repeat: taken out before the common parser
+  std::vector<char*> rest = cli::takeSets(argc, argv, sets);
   return cli::run(kUsage, [&] {
-    const cli::Args args(argc, argv, {"seed", "out", "config", "workers", "batch", "max-seconds", "max-episodes", "config-dir"});
+    const cli::Args args(static_cast<int>(rest.size()), rest.data(),
+                         {"learner", "seed", "out", "config", "workers", "batch", "max-seconds", "max-episodes",
+                          "config-dir", "envs", "threads", "max-decisions", "map", "init"});
+    const std::string learner = args.str("learner", "table");
+    if (learner == "deep") return trainDeepPolicy(args, sets);
+    if (learner != "table") throw cli::UsageError("--learner is table or deep, not '" + learner + "'");
+    for (const char* deep_only : {"envs", "threads", "max-decisions", "map", "init"}) {
+      if (args.has(deep_only)) throw cli::UsageError(std::string("--") + deep_only + " is the deep learner's (--learner deep)");
+    }
+    if (!sets.empty()) throw cli::UsageError("--set is the deep learner's (--learner deep)");
     const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
     learning::TrainSetup setup = learning::loadTrainSetup(config_dir, args.str("config", config_dir + "/train.yaml"));
     if (args.has("seed")) setup.train.seed = static_cast<int>(args.integer("seed", 1));

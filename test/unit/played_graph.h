@@ -87,12 +87,13 @@ class PlayedGraph {
       : setup_(setup), o_(o), world_(setup.sim), tracker_(setup.tracker), tracker_memory_(setup.tracker.state),
         quantizer_(map, setup.quantizer), order_(o.order_seed) {}
 
-  /** Runs until the agent is done; returns false if the graph stalled. */
-  bool run(OnlineAgent& agent) {
+  /** Runs until the agent is done (or @p episodes ended, when > 0); returns false if the graph stalled. */
+  bool run(OnlineAgent& agent, long long episodes = 0) {
     startEpisode();
     publish();
     long long guard = 0;
-    while (!agent.done() && ++guard < 10000000) {
+    auto over = [&] { return agent.done() || (episodes > 0 && agent.log().episodes() >= episodes); };
+    while (!over() && ++guard < 10000000) {
       if (obs_.empty() && sonar_.empty() && events_.empty()) {
         if (!waiting_) return false;  // nothing in flight and nobody waits: stalled
         // The simulator is idle: its republication (the "kick").
@@ -103,7 +104,7 @@ class PlayedGraph {
       std::vector<AgentStep> steps = deliverOne(agent);
       for (const AgentStep& st : steps) handle(st);
     }
-    return agent.done();
+    return over();
   }
 
   long long commands() const { return commands_; }
@@ -134,6 +135,9 @@ class PlayedGraph {
     const sonar::SonarState ss = quantizer_.quantize(ranges.data() + setup_.quantizer.first_sonar);
     s.state = ss.state;
     s.zone = ss.zone == sonar::Zone::kFar ? 0 : 1;
+    for (int i = 0; i < sonar::kFrontSonars; ++i) {
+      s.front_ranges[static_cast<size_t>(i)] = ranges[static_cast<size_t>(setup_.quantizer.first_sonar + i)];
+    }
     sonar_.push_back(s);
     cv::Mat image;
     world_.render(image);
@@ -148,6 +152,7 @@ class PlayedGraph {
     v.cx_norm = d.cx_norm;
     v.size_measure = d.size_measure;
     v.state = tracker_memory_.update(d.visible, d.cx_norm, d.size_measure);
+    v.detection = d;
     if (tracker_reset_pending_ && tracker_reset_after_) {
       tracker_memory_.reset();
       tracker_reset_pending_ = false;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <unistd.h>
@@ -18,6 +19,7 @@
 #include "yamabico_rl/learning/perception.h"
 #include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/sim/scenario.h"
+#include "yamabico_rl/sonar/som_file.h"
 
 using namespace yamabico_rl;
 using namespace yamabico_rl::learning::deep;
@@ -70,6 +72,19 @@ DeepModel modelFor(const DeepSetup& s, uint64_t seed) {
   m.net = randomNet(m.layout.size(), s.deep.network.hiddenSizes(), s.deep.network.dueling, seed);
   m.config_yaml = deepSetupToYaml(s);
   return m;
+}
+
+/** A small Kohonen map (the one a deep policy directory names for the quantizer). */
+sonar::KohonenMap testMap() {
+  sonar::KohonenMap map(4, 2, sonar::Topology::kRectangular, 7, 2.5);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  Eigen::MatrixXd w(8, 7);
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 7; ++j) w(i, j) = u(rng);
+  }
+  map.setWeights(w);
+  return map;
 }
 }  // namespace
 
@@ -415,16 +430,20 @@ TEST(DeepModelFile, RoundTripsExactly) {
   EXPECT_EQ(back.net.head.b, m.net.head.b);
   EXPECT_EQ(back.net.value.w, m.net.value.w);
   EXPECT_EQ(encodeModel(back), bytes) << "the same model writes the same bytes";
-  // through a policy directory
+  // through a policy directory, found by its kind
   const std::string dir = tempDir();
-  saveDeepPolicy(dir, m, "{\"episodes\": 3}", "episode\n");
-  EXPECT_TRUE(isDeepPolicyDir(dir));
-  const DeepPolicy p = loadDeepPolicy(dir);
-  EXPECT_EQ(p.model.net.head.w, m.net.head.w);
-  EXPECT_EQ(p.setup.deep.network.hidden, "32,16");
-  EXPECT_NE(p.summary_json.find("\"model\""), std::string::npos);
+  DeepPolicy(m, testMap()).save(dir, "", "{\"episodes\": 3}");
+  EXPECT_EQ(learning::policyKindOf(dir), "deep");
+  const learning::LoadedPolicy loaded = learning::loadPolicy(dir);
+  const auto* p = dynamic_cast<const DeepPolicy*>(loaded.policy.get());
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->model().net.head.w, m.net.head.w);
+  EXPECT_EQ(p->setup().deep.network.hidden, "32,16");
+  EXPECT_EQ(loaded.config_yaml, m.config_yaml);
+  EXPECT_NE(loaded.summary_json.find("\"episodes\""), std::string::npos);
+  EXPECT_EQ(learning::policyMapFile(dir), dir + "/" + learning::mapFileName(sonar::somMapToString(testMap())));
   std::vector<float> x(static_cast<size_t>(m.layout.size()), 0.3f);
-  QFunction a(m.net), b(p.model.net);
+  QFunction a(m.net), b(p->model().net);
   float qa[9], qb[9];
   a.values(x.data(), qa);
   b.values(x.data(), qb);
@@ -470,7 +489,7 @@ TEST(DeepModelFile, TruncatedOrCorruptFilesAreRefusedWhole) {
   }
   // a missing file, and a directory without a model
   EXPECT_THROW(loadModel("/nonexistent/model.ydqn"), ModelError);
-  EXPECT_THROW(loadDeepPolicy(tempDir()), ModelError);
+  EXPECT_THROW(loadDeepPolicy(tempDir()), learning::PolicyError);
 }
 
 TEST(DeepModelFile, AModelOfAnotherLayoutIsRefused) {
@@ -501,9 +520,7 @@ TEST(DeepModelFile, AModelOfAnotherLayoutIsRefused) {
   // a model whose saved layout no longer matches its own configuration is refused by the loader
   DeepModel stale = m;
   stale.layout.names[3] = "sonar_3@then";
-  const std::string dir = tempDir();
-  saveDeepPolicy(dir, stale, "", "");
-  EXPECT_THROW(loadDeepPolicy(dir), ModelError);
+  EXPECT_THROW(DeepPolicy(stale, testMap()), ModelError);
   // and the controller refuses a model of another layout
   DeepModel small = modelFor(other, 1);
   EXPECT_THROW(DeepController(small, s), ModelError);
@@ -535,4 +552,131 @@ TEST(DeepController, RunEpisodeAgreesWithTheDeepLoop) {
     EXPECT_EQ(a.steps, b.steps) << "scenario " << i;
     EXPECT_DOUBLE_EQ(a.path_length, b.path_length) << "scenario " << i;
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The deep policy directory: bad files are refused whole, with the file and the fault named
+
+namespace {
+std::string readAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+void writeAll(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
+std::string modelPath(const std::string& dir) {
+  std::istringstream in(readAll(dir + "/" + kDeepFile));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model ", 0) == 0) return dir + "/" + line.substr(6);
+  }
+  return "";
+}
+/** The message of the PolicyError loadPolicy(dir) throws ("" when it loads). */
+std::string refusal(const std::string& dir) {
+  try {
+    learning::loadPolicy(dir);
+  } catch (const learning::PolicyError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(DeepPolicyDir, CorruptTruncatedOrForeignFilesAreRefusedWithTheirName) {
+  DeepSetup s = defaultSetup();
+  s.deep.network.hidden = "8";
+  const DeepModel m = modelFor(s, 21);
+  const std::string dir = tempDir();
+  DeepPolicy(m, testMap()).save(dir, "", "{}");
+  ASSERT_EQ(refusal(dir), "");
+  const std::string model = modelPath(dir), bytes = readAll(model);
+  ASSERT_FALSE(bytes.empty());
+  // a truncated model
+  writeAll(model, bytes.substr(0, bytes.size() - 7));
+  std::string why = refusal(dir);
+  EXPECT_NE(why.find(model), std::string::npos) << why;
+  // a flipped byte
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] = static_cast<char>(flipped[bytes.size() / 2] ^ 0x01);
+  writeAll(model, flipped);
+  why = refusal(dir);
+  EXPECT_NE(why.find("corrupt"), std::string::npos) << why;
+  // restored, it loads again
+  writeAll(model, bytes);
+  ASSERT_EQ(refusal(dir), "");
+  // config.yaml edited: refused (the decision structure and the simulator are read from it)
+  const std::string config = readAll(dir + "/config.yaml");
+  writeAll(dir + "/config.yaml", config + "# edited\n");
+  why = refusal(dir);
+  EXPECT_NE(why.find("config.yaml"), std::string::npos) << why;
+  writeAll(dir + "/config.yaml", config);
+  // a commit file naming a missing model
+  writeAll(dir + "/" + kDeepFile, "yamabico_deep_policy 1\nmap " + learning::mapFileName(sonar::somMapToString(testMap())) +
+                                      "\nmodel model_0000000000000000.ydqn\nconfig " + learning::contentHash(config) + "\n");
+  why = refusal(dir);
+  EXPECT_NE(why.find("model_0000000000000000.ydqn"), std::string::npos) << why;
+  // a commit file of another version
+  writeAll(dir + "/" + kDeepFile, "yamabico_deep_policy 7\n");
+  why = refusal(dir);
+  EXPECT_NE(why.find("version 7"), std::string::npos) << why;
+}
+
+TEST(DeepPolicyDir, AModelOfAnotherLayoutIsRefusedByTheLoader) {
+  // A model whose layout is not what its configuration's perception gives (another build of the encoder).
+  DeepSetup s = defaultSetup();
+  s.deep.network.hidden = "8";
+  DeepModel m = modelFor(s, 22);
+  DeepSetup other = s;
+  other.deep.observation.history = "1";
+  const DeepModel foreign = modelFor(other, 22);
+  m.layout = foreign.layout;
+  m.net = foreign.net;  // consistent in itself, but not the layout its configuration gives
+  try {
+    DeepPolicy p(m, testMap());
+    FAIL() << "accepted a model of another layout";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("layout"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DeepPolicyDir, SavesAreAtomicAndReplaceTheModel) {
+  DeepSetup s = defaultSetup();
+  s.deep.network.hidden = "8";
+  const std::string dir = tempDir();
+  DeepPolicy(modelFor(s, 1), testMap()).save(dir, "", "{\"n\": 1}");
+  const std::string first = modelPath(dir);
+  DeepPolicy(modelFor(s, 2), testMap()).save(dir, "", "{\"n\": 2}");
+  const std::string second = modelPath(dir);
+  EXPECT_NE(first, second) << "the model is named by its content";
+  EXPECT_FALSE(std::ifstream(first).good()) << "the previous model is removed once the new one is committed";
+  const learning::LoadedPolicy p = learning::loadPolicy(dir);
+  EXPECT_NE(p.summary_json.find("\"n\": 2"), std::string::npos);
+  EXPECT_EQ(p.policy->kind(), "deep");
+  EXPECT_FALSE(p.policy->learnsOnline());
+  // the decision structure the recorded configuration gives evaluate and the node
+  const learning::LearnConfig d = deepDecisionConfig(s.deep.dqn);
+  EXPECT_FALSE(d.repeat_until_change);
+  EXPECT_NO_THROW(p.policy->configure(d));
+  learning::LearnConfig held = d;
+  held.repeat_until_change = true;
+  EXPECT_THROW(p.policy->configure(held), std::invalid_argument);
+}
+
+TEST(DeepController, BadRangesAreTakenAsNoEchoAndCounted) {
+  DeepSetup s = defaultSetup();
+  s.deep.network.hidden = "8";
+  const DeepModel m = modelFor(s, 23);
+  DeepController c(m, s);
+  learning::Observation obs;
+  obs.vision = 9;
+  for (double& r : obs.front_ranges) r = 1.0;
+  obs.front_ranges[2] = NAN;
+  obs.front_ranges[4] = INFINITY;
+  std::mt19937_64 rng(1);
+  const int a = c.act(obs, rng);
+  EXPECT_TRUE((s.deep.dqn.actionMask() >> a) & 1u);
+  EXPECT_EQ(c.encoder().badRanges(), 2);
+  double q[9];
+  ASSERT_TRUE(c.lastValues(q));
+  for (double v : q) EXPECT_TRUE(std::isfinite(v));
 }

@@ -2,8 +2,10 @@
 // (played_graph.h), its messages delivered in many different orders: the agent must learn exactly the
 // policy of learning::learn, with the trainer's options too, and recover from late episode events without
 // ever sending two commands for one control period; a policy that is not a table runs through the same
-// agent and through runEpisode.
+// agent and through runEpisode; a deep policy (a network over the tracker's measures and the front ranges)
+// acts through the agent as through runEpisode.
 #include "played_graph.h"
+#include "yamabico_rl/learning/deep/deep_policy.h"
 
 using namespace yamabico_rl;
 using namespace yamabico_rl::learning;
@@ -185,3 +187,71 @@ TEST(OnlineAgent, APolicyThatIsNotATableLearnsTheSameThroughRunEpisodeAndThrough
   }
 }
 
+
+TEST(OnlineAgent, ADeepPolicyActsThroughTheAgentAsThroughRunEpisode) {
+  namespace deep = learning::deep;
+  const sonar::KohonenMap map = sonar::loadSomMap(kMap);
+  const int sonar_states = map.nodeCount() + sonar::kNearCodes;
+  learning::TrainSetup s = shortRun(3, 6, 80);
+  // A network of random weights over the default observation (history, the tracker's measures, the ranges).
+  deep::DeepSetup ds;
+  ds.sim = s.sim;
+  ds.tracker = s.tracker;
+  ds.quantizer = s.quantizer;
+  ds.deep.network.hidden = "16";
+  ds.deep.check();
+  const deep::DeepPerception perception(ds.sim, ds.tracker, ds.deep.observation, deep::decisionLimit(ds.sim, ds.deep.dqn));
+  deep::DeepModel model;
+  model.layout = perception.layout();
+  std::mt19937_64 wrng(5);
+  std::uniform_real_distribution<float> u(-0.6f, 0.6f);
+  int in = model.layout.size();
+  for (int out : {16, 9}) {
+    deep::DenseLayer l;
+    l.in = in;
+    l.out = out;
+    for (int k = 0; k < in * out; ++k) l.w.push_back(u(wrng));
+    for (int k = 0; k < out; ++k) l.b.push_back(u(wrng));
+    if (out == 9) {
+      model.net.head = l;
+    } else {
+      model.net.hidden.push_back(l);
+    }
+    in = out;
+  }
+  model.config_yaml = deep::deepSetupToYaml(ds);
+  s.train.learn = deep::deepDecisionConfig(ds.deep.dqn);
+  // In process: the scenarios the played simulator draws, through runEpisode.
+  const deep::DeepPolicy reference(model, map);
+  sim::World world(s.sim);
+  Perception p(s.tracker, sonar::SonarQuantizer(map, s.quantizer));
+  std::vector<learning::EpisodeResult> in_process;
+  for (uint64_t e = 0; e < 6; ++e) {
+    sim::ScenarioGenerator gen(s.sim, streamSeed(static_cast<uint64_t>(s.train.seed), e, kStreamScenario));
+    const auto c = reference.controller(ActingMode());
+    std::mt19937_64 rng(streamSeed(static_cast<uint64_t>(s.train.seed), e, kStreamEvaluation));
+    in_process.push_back(runEpisode(world, p, gen.next(), *c, rng, s.train.learn));
+  }
+  // Through the agent, in execute mode, two arrival orders.
+  for (uint64_t order = 1; order <= 2; ++order) {
+    GraphOptions o;
+    o.order_seed = order;
+    o.event_first = order == 1;
+    OnlineAgentConfig ac = agentConfig(s);
+    ac.learn = false;
+    OnlineAgent agent(ac, std::make_unique<deep::DeepPolicy>(model, map), sonar_states);
+    PlayedGraph g(s, map, o);
+    ASSERT_TRUE(g.run(agent, 6)) << "order " << order;
+    ASSERT_EQ(agent.log().episodes(), 6);
+    EXPECT_EQ(g.unexpectedCommands(), 0);
+    for (size_t e = 0; e < in_process.size(); ++e) {
+      EXPECT_EQ(agent.log().curve()[e].outcome, static_cast<int>(in_process[e].outcome)) << "order " << order << " episode " << e;
+      EXPECT_EQ(agent.log().curve()[e].decisions, in_process[e].decisions) << "order " << order << " episode " << e;
+    }
+    double q[kNumActions];
+    EXPECT_TRUE(agent.lastActionValues(q)) << "the network's values of its last decision, for q_policy/status";
+  }
+  // Learn mode is refused: a deep policy is trained offline.
+  OnlineAgentConfig learn = agentConfig(s);
+  EXPECT_THROW(OnlineAgent(learn, std::make_unique<deep::DeepPolicy>(model, map), sonar_states), std::invalid_argument);
+}

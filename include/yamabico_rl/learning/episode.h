@@ -103,6 +103,11 @@ class Controller {
   virtual int act(const Observation& obs, std::mt19937_64& rng) = 0;
   /** @brief The exploration in force at the last act() (a Boltzmann temperature, an epsilon; 0: greedy). */
   virtual double exploration() const { return 0.0; }
+  /**
+   * @brief The action values the last act() chose from (values[kNumActions]), when they depend on more than
+   * the observation's state (a network with its history); false: ask the policy (Policy::actionValues).
+   */
+  virtual bool lastValues(double* values) const { (void)values; return false; }
 };
 
 struct EpisodeResult {

@@ -31,7 +31,9 @@
  * resets its own when the event reaches it, which may be before or after the terminal image). Seen states
  * (0..8) are the tracker's. Disagreements with the tracker's lost side are counted.
  */
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -43,6 +45,8 @@
 #include "yamabico_rl/learning/decision_loop.h"
 #include "yamabico_rl/learning/episode_log.h"
 #include "yamabico_rl/learning/policy.h"
+#include "yamabico_rl/sonar/som_config.h"
+#include "yamabico_rl/vision/blob_tracker.h"
 #include "yamabico_rl/vision/vision_state.h"
 
 namespace yamabico_rl {
@@ -62,6 +66,9 @@ struct VisionInput {
   double cx_norm = 0.0;  //!< [-] centroid x / image width (visible only)
   double size_measure = 0.0;
   int state = 0;         //!< the tracker's vision state 0..10
+  /** @brief The tracker's other measures (box, area, centre y), which a deep policy reads; visible, cx_norm and
+   *  size_measure above are authoritative. */
+  vision::Detection detection;
 };
 
 /** @brief The quantizer's output, as the agent needs it. */
@@ -69,6 +76,8 @@ struct SonarInput {
   Stamp stamp = 0;
   int state = 0;        //!< sonar state 0..state_count-1
   int zone = 0;         //!< 0 far, 1 near (yamabico_rl/SonarState FAR, NEAR)
+  /** @brief [m] the 7 front ranges (a deep policy reads them); NaN: a reading that was not valid, or none given. */
+  std::array<double, sonar::kFrontSonars> front_ranges{{NAN, NAN, NAN, NAN, NAN, NAN, NAN}};
 };
 
 /** @brief An episode end (simulator event or a hardware reward source). */
@@ -173,6 +182,8 @@ class OnlineAgent {
   /** @brief True when the policy changed since the last call to clearDirty(). */
   bool dirty() const { return dirty_; }
   void clearDirty() { dirty_ = false; }
+  /** @brief The values the last decision chose from, when its controller has them (Controller::lastValues). */
+  bool lastActionValues(double* values) const { return controller_ && controller_->lastValues(values); }
   /** @brief The exploration of the last decision (learn) or execute_temperature. */
   double scheduledTemperature() const { return temperature_; }
   /** @brief Per-episode outcomes so far (sim::Outcome as int). */
@@ -198,6 +209,7 @@ class OnlineAgent {
   void lateEvent(const EpisodeInput& e, std::vector<AgentStep>& out);
   int visionState(const VisionInput& v);
   AgentStep makeStep(AgentStep::Role role, Stamp t, int state, int vision, const SonarInput& s) const;
+  /** @brief The observation of a released pair: the step's states, the inputs' measures (current_*). */
   Observation observation(const AgentStep& step) const;
 
   void ordinary(AgentStep& step);
@@ -234,6 +246,8 @@ class OnlineAgent {
   bool learned_ = false;      //!< the last transition went to the policy's learn()
   bool recovering_ = false;   //!< late event: the command already sent is the next episode's first decision
   int recover_action_ = -1;
+  VisionInput current_vision_;  //!< the halves of the pair being answered (observation())
+  SonarInput current_sonar_;
   int last_state_ = -1;
   int last_vision_ = 0;
   SonarInput last_sonar_;

@@ -8,6 +8,7 @@
  */
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <vector>
 
 #include "yamabico_rl/learning/state_space.h"
@@ -25,7 +26,9 @@ struct Observation {
   int state = 0;                //!< combined index
   vision::Detection detection;  //!< the tracker's result
   sonar::SonarState sonar_state;
-  std::vector<double> ranges;   //!< [m] all 12 sonar ranges
+  std::vector<double> ranges;   //!< [m] all 12 sonar ranges (the in-process loop; the node has only the front ones)
+  /** @brief [m] the 7 front ranges as read, sonar 0 (-90 deg) first (NaN: a reading that was not valid). */
+  std::array<double, sonar::kFrontSonars> front_ranges{};
 };
 
 class Perception {

@@ -67,6 +67,8 @@ class Policy {
   virtual void checkFits(const StateSpace& space) const = 0;
   /** @brief A controller for one episode; it reads the policy, which must outlive it. */
   virtual std::unique_ptr<Controller> controller(const ActingMode& mode) const = 0;
+  /** @brief Whether learn() and endEpisode() learn (false: the kind is trained offline; the node refuses learn mode). */
+  virtual bool learnsOnline() const { return true; }
   /** @brief One completed decision, in the order of the episode (online learning). */
   virtual void learn(const Transition& tr) = 0;
   /** @brief The end of an episode: every transition of it, in order, after its last learn(). */
@@ -116,7 +118,7 @@ struct PolicyKind {
   std::vector<std::pair<std::string, std::string>> payload_patterns;
 };
 
-/** @brief Makes a kind known to loadPolicy(); the table kind is always known. */
+/** @brief Makes a kind known to loadPolicy(); the table and deep kinds are always known. */
 void registerPolicyKind(const PolicyKind& kind);
 /** @brief The names of the kinds known to this program. */
 std::vector<std::string> policyKinds();

@@ -1,6 +1,8 @@
 #include "yamabico_rl/learning/deep/deep_setup.h"
 
 #include "yamabico_rl/common/yaml_params.h"
+#include "yamabico_rl/learning/deep/deep_policy.h"
+#include "yamabico_rl/learning/trainer.h"
 
 namespace yamabico_rl {
 namespace learning {
@@ -11,6 +13,7 @@ DeepSetup loadDeepSetup(const std::string& dir, const std::string& deep_yaml) {
   loadYamlParams(dir + "/sim.yaml", s.sim);
   s.sim.check();
   loadYamlParams(dir + "/tracker.yaml", s.tracker);
+  loadYamlParams(dir + "/quantizer.yaml", s.quantizer, /*allow_unknown=*/true);
   loadYamlParams(deep_yaml, s.deep);
   s.deep.check();
   return s;
@@ -20,11 +23,18 @@ std::string deepSetupToYaml(DeepSetup s) {
   YAML::Node root(YAML::NodeType::Map);
   root["sim"] = configToYaml(s.sim);
   root["tracker"] = configToYaml(s.tracker);
+  root["quantizer"] = configToYaml(s.quantizer);
+  sonar::SomConfig som;  // no map is trained: the policy names the one the quantizer runs
+  root["som"] = configToYaml(som);
+  TrainConfig train;  // what evaluate and the node read: the seed and the decision structure
+  train.seed = s.deep.train.seed;
+  train.learn = deepDecisionConfig(s.deep.dqn);
+  root["train"] = configToYaml(train);
   root["deep"] = configToYaml(s.deep);
   YAML::Emitter em;
   em.SetDoublePrecision(17);
   em << root;
-  return std::string("# The configuration this deep policy was trained under (written by yamabico_train_deep).\n") +
+  return std::string("# The configuration this deep policy was trained under (written by ./yamabico train --learner deep).\n") +
          em.c_str() + "\n";
 }
 
@@ -42,6 +52,7 @@ DeepSetup deepSetupFromYaml(const std::string& text, const std::string& source) 
   readYamlParams(root["sim"], s.sim, source + " [sim]");
   s.sim.check();
   readYamlParams(root["tracker"], s.tracker, source + " [tracker]");
+  if (root["quantizer"]) readYamlParams(root["quantizer"], s.quantizer, source + " [quantizer]");
   readYamlParams(root["deep"], s.deep, source + " [deep]");
   s.deep.check();
   return s;

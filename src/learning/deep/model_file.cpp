@@ -172,6 +172,10 @@ DeepModel decodeModel(const std::string& bytes, const std::string& source) {
   long long expect = 0;
   for (const DenseLayer* l : layers) expect += static_cast<long long>(l->in) * l->out + l->out;
   if (count != expect) r.fail("states " + std::to_string(count) + " weights where the layers need " + std::to_string(expect));
+  // before anything is allocated: the layers' weights must be in the file
+  if (static_cast<unsigned long long>(expect) * sizeof(float) > static_cast<unsigned long long>(body - r.pos())) {
+    r.fail("ends inside the weights (" + std::to_string(expect) + " declared)");
+  }
   for (DenseLayer* l : layers) {
     l->w.resize(static_cast<size_t>(l->in) * static_cast<size_t>(l->out));
     l->b.resize(static_cast<size_t>(l->out));

@@ -27,6 +27,7 @@
 #include <string>
 
 #include "yamabico_rl/learning/deep/observation_encoder.h"
+#include "yamabico_rl/learning/policy.h"
 #include "yamabico_rl/learning/deep/q_function.h"
 
 namespace yamabico_rl {
@@ -37,10 +38,10 @@ constexpr int kModelVersion = 1;
 /** @brief The model file's name in a deep policy directory. */
 constexpr const char* kModelFile = "model.ydqn";
 
-/** @brief A model file that cannot be used (missing, truncated, corrupt, of another layout). */
-class ModelError : public std::runtime_error {
+/** @brief A model file that cannot be used (missing, truncated, corrupt, of another layout): a policy error. */
+class ModelError : public PolicyError {
  public:
-  using std::runtime_error::runtime_error;
+  using PolicyError::PolicyError;
 };
 
 struct DeepModel {
