@@ -25,9 +25,11 @@
   <arg name="baud" default="115200" doc="baud rate, 8N1"/>
   <arg name="camera_device" default="/dev/video0" doc="camera: a video device, a video file or an image file"/>
   <arg name="camera_rate" default="5" doc="[Hz] camera frames = decisions: 1 / control_period of the policy's training (sim.yaml)"/>
-  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR); none: learn mode from an all-zero table on map (or the default map)"/>
   <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
+  <arg name="max_episodes" default="0" doc="learn mode: stop (and save) after this many episodes (0: train.yaml's)"/>
+  <arg name="profile" default="" doc="a profile of config/profiles/ laid over the emulated world (its sim.yaml) and, in learn mode, the learning parameters (its train.yaml); continue: learning continued from a policy; empty: none"/>
   <arg name="with_policy" default="true" doc="false: no q_policy (drive wheel_cmd / cmd_vel yourself)"/>
   <arg name="sync_tolerance" default="0.15" doc="[s] q_policy pairs observation and sonar state within this"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the policy's, else the shipped default"/>
@@ -40,8 +42,9 @@
   <arg name="env_loader_used" value="$(eval remote_env_loader or (find('yamabico_rl') + '/scripts/yamabico_env_loader'))"/>
   <arg name="emulator_link" default="/tmp/yamabico_base" doc="emulate:=true: the emulator's pty symlink"/>
   <arg name="scenario" default="" doc="emulate:=true: scenario YAML to cycle through; empty: random"/>
-  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF) and the emulated world"/>
+  <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="robot geometry (URDF), the emulated world, and in learn mode the world the saved policy records"/>
   <arg name="output" default="screen" doc="where the nodes' output goes: screen or log"/>
+  <arg name="policy_used" value="$(eval '' if policy == 'none' else policy)"/>
 
   <param name="/use_sim_time" value="false"/>
   <param name="robot_description" command="rosrun yamabico_rl yamabico_urdf $(arg sim_config)"/>
@@ -53,6 +56,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="sim_config" value="$(arg sim_config)"/>
+    <arg name="profile" value="$(arg profile)"/>
     <arg name="camera_rate" value="$(arg camera_rate)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
@@ -79,15 +83,18 @@
     <node pkg="yamabico_rl" type="sonar_quantizer" name="sonar_quantizer" output="$(arg output)" required="true">
       <rosparam command="load" file="$(find yamabico_rl)/config/quantizer.yaml"/>
       <!-- map:= if given, else the map the policy names (read by the node), else the default map -->
-      <param name="policy" value="$(eval policy if (with_policy and policy and not map) else '')"/>
-      <param name="map_file" value="$(eval map if map else ('' if (with_policy and policy) else default_map))"/>
+      <param name="policy" value="$(eval policy_used if (with_policy and policy_used and not map) else '')"/>
+      <param name="map_file" value="$(eval map if map else ('' if (with_policy and policy_used) else default_map))"/>
     </node>
     <group if="$(arg with_policy)">
       <include file="$(find yamabico_rl)/launch/q_policy.launch">
         <arg name="mode" value="$(arg mode)"/>
-        <arg name="policy" value="$(arg policy)"/>
-        <arg name="map" value="$(eval map if map else ('' if policy else default_map))"/>
+        <arg name="policy" value="$(arg policy_used)"/>
+        <arg name="map" value="$(eval map if map else ('' if policy_used else default_map))"/>
         <arg name="save_dir" value="$(arg save_dir)"/>
+        <arg name="max_episodes" value="$(arg max_episodes)"/>
+        <arg name="sim_config" value="$(eval sim_config if mode == 'learn' else '')"/>
+        <arg name="profile" value="$(arg profile)"/>
         <arg name="seed" value="$(arg seed)"/>
         <arg name="output" value="$(arg output)"/>
       </include>

@@ -25,10 +25,13 @@ inline std::vector<char*> takeSets(int argc, char** argv, std::vector<std::strin
   return rest;
 }
 
-/** @brief The deep setup from --config-dir (sim.yaml, tracker.yaml, quantizer.yaml) and --config (deep.yaml) with the overrides. */
+/**
+ * @brief The deep setup from --config-dir and --profile (sim.yaml, tracker.yaml, quantizer.yaml with the profiles'
+ * overlays: cli::configSet) and --config (deep.yaml) with the overrides.
+ */
 inline learning::deep::DeepSetup loadDeepSetup(const Args& args, const std::vector<std::string>& sets) {
-  const std::string config_dir = args.str("config-dir", shareDir() + "/config");
-  const std::string deep_yaml = args.str("config", config_dir + "/deep.yaml");
+  const ConfigSet configs = configSet(args);
+  const std::string deep_yaml = args.str("config", configs.path("deep.yaml"));
   YAML::Node root;
   try {
     root = YAML::LoadFile(deep_yaml);
@@ -50,10 +53,10 @@ inline learning::deep::DeepSetup loadDeepSetup(const Args& args, const std::vect
     node[parts.back()] = YAML::Load(s.substr(eq + 1));
   }
   learning::deep::DeepSetup setup;
-  loadYamlParams(config_dir + "/sim.yaml", setup.sim);
+  configs.load("sim.yaml", setup.sim);
   setup.sim.check();
-  loadYamlParams(config_dir + "/tracker.yaml", setup.tracker);
-  loadYamlParams(config_dir + "/quantizer.yaml", setup.quantizer, /*allow_unknown=*/true);
+  configs.load("tracker.yaml", setup.tracker);
+  configs.load("quantizer.yaml", setup.quantizer, /*allow_unknown=*/true);
   readYamlParams(root, setup.deep, deep_yaml + (sets.empty() ? "" : " with --set"));
   setup.deep.check();
   return setup;

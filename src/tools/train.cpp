@@ -1,6 +1,8 @@
 // yamabico_train: the paper's whole procedure in one process (learning::train): exploration ->
-// Kohonen map -> Q-learning, until the success rate exceeds the target; or, with --learner deep, the deep
-// Q-learner from scratch (learning::deep::trainDeep). Writes a policy directory.
+// Kohonen map -> Q-learning, until the success rate exceeds the target; or, with --init DIR, learning
+// continued from a policy (learning::learn); or, with --learner deep, the deep Q-learner from scratch
+// (learning::deep::trainDeep). Writes a policy directory.
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -20,15 +22,21 @@ using namespace yamabico_rl;
 
 static const char* kUsage =
     "usage: yamabico train [--learner table|deep] [--seed S] [--out DIR] [--config FILE] [--config-dir DIR]\n"
-    "                      [--max-seconds S]\n"
+    "                      [--profile P] [--max-seconds S] [--init DIR]\n"
     "       table (default): [--workers W] [--batch B] [--max-episodes N]\n"
-    "       deep: [--envs E] [--threads T] [--max-decisions N] [--map MAP] [--init DIR] [--set KEY=VALUE]...\n"
+    "       deep: [--envs E] [--threads T] [--max-decisions N] [--map MAP] [--set KEY=VALUE]...\n"
     "  --out DIR         policy directory to write (default: policy)\n"
     "  --config FILE     the learner's parameters (default: config/train.yaml; deep: config/deep.yaml)\n"
     "  --config-dir DIR  where sim.yaml, tracker.yaml, quantizer.yaml, som.yaml are read (default: the package's)\n"
+    "  --profile P[,Q]   lay DIR/profiles/P/ over those files and train.yaml (paper: the paper's simulation;\n"
+    "                    onestep: the paper's learning rule; docs/PAPER.md)\n"
     "  table: the paper's procedure (exploration, Kohonen map, Q-learning over the 2,464 states)\n"
     "  --workers W       threads running a batch's episodes (the table does not depend on W)\n"
     "  --batch B         episodes per batch on a frozen table (0: W; 1: every decision updates at once)\n"
+    "  --init DIR        continue learning from the table policy in DIR: no exploration, no new map; its\n"
+    "                    map and perception (tracker, quantizer, som of its config.yaml), the simulator and\n"
+    "                    the learning parameters of the config files above; the stop rule and the limits as\n"
+    "                    in a fresh run (--max-episodes N: N more episodes)\n"
     "  deep: the deep Q-learner over the robot's own readings (docs/DEEP.md)\n"
     "  --envs E          simulated robots collecting in lockstep (the result depends on E)\n"
     "  --threads T       collector threads beside the learner (the result does not depend on T)\n"
@@ -55,8 +63,7 @@ int trainDeepPolicy(const cli::Args& args, const std::vector<std::string>& sets)
   if (args.has("max-decisions")) t.max_decisions = args.integer("max-decisions", 1);
   if (args.has("max-seconds")) t.max_seconds = args.number("max-seconds", 600);
   setup.deep.check();
-  const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
-  const sonar::KohonenMap map = sonar::loadSomMap(args.str("map", config_dir + "/maps/default_12x8.map"));
+  const sonar::KohonenMap map = sonar::loadSomMap(args.str("map", cli::configSet(args).path("maps/default_12x8.map")));
   const std::string out = args.str("out", "policy");
   makeDirectories(out);  // a bad --out fails now, not after the run
   std::unique_ptr<deep::MlpParams> init;
@@ -98,7 +105,8 @@ int trainDeepPolicy(const cli::Args& args, const std::vector<std::string>& sets)
                                {"threads", t.threads},
                                {"checks", checks},
                                {"kept_decisions", s.kept_decisions},
-                               {"kept_check", s.kept_check}};
+                               {"kept_check", s.kept_check},
+                               {"profile", args.str("profile")}};
   const deep::DeepPolicy policy(deep::makeModel(r, setup), map);
   writeFileAtomically(out + "/learning_curve.csv", deep::curveCsv(r.curve));
   const std::string plot = cli::shareDir() + "/../../lib/yamabico_rl/yamabico_plot";
@@ -126,16 +134,15 @@ int main(int argc, char** argv) {
   return cli::run(kUsage, [&] {
     const cli::Args args(static_cast<int>(rest.size()), rest.data(),
                          {"learner", "seed", "out", "config", "workers", "batch", "max-seconds", "max-episodes",
-                          "config-dir", "envs", "threads", "max-decisions", "map", "init"});
+                          "config-dir", "profile", "init", "envs", "threads", "max-decisions", "map"});
     const std::string learner = args.str("learner", "table");
     if (learner == "deep") return trainDeepPolicy(args, sets);
     if (learner != "table") throw cli::UsageError("--learner is table or deep, not '" + learner + "'");
-    for (const char* deep_only : {"envs", "threads", "max-decisions", "map", "init"}) {
+    for (const char* deep_only : {"envs", "threads", "max-decisions", "map"}) {
       if (args.has(deep_only)) throw cli::UsageError(std::string("--") + deep_only + " is the deep learner's (--learner deep)");
     }
     if (!sets.empty()) throw cli::UsageError("--set is the deep learner's (--learner deep)");
-    const std::string config_dir = args.str("config-dir", cli::shareDir() + "/config");
-    learning::TrainSetup setup = learning::loadTrainSetup(config_dir, args.str("config", config_dir + "/train.yaml"));
+    learning::TrainSetup setup = learning::loadTrainSetup(cli::configSet(args), args.str("config"));
     if (args.has("seed")) setup.train.seed = static_cast<int>(args.integer("seed", 1));
     if (args.has("workers")) setup.train.workers = static_cast<int>(args.integer("workers", 1));
     if (args.has("batch")) setup.train.batch = static_cast<int>(args.integer("batch", 0));
@@ -155,8 +162,40 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
 
-    const learning::TrainResult r =
-        learning::train(setup, [](const std::string& line) { std::cerr << line << std::endl; }, &g_stop);
+    const auto progress = [](const std::string& line) { std::cerr << line << std::endl; };
+    learning::TrainResult r{sonar::KohonenMap(setup.som.grid), nullptr,
+                            learning::EpisodeLog(setup.train.window, setup.train.target_success), {}};
+    std::string init_kind;
+    if (args.has("init")) {
+      // The policy's perception (its states are defined by it); the world and the learning of this run.
+      const std::string init = args.str("init");
+      learning::PolicyWithSetup p = learning::loadPolicyWithSetup(init, cli::configSet(args), {vision::kNumVisionStates, 0});
+      if (p.recorded) {
+        if (learning::trainSetupToYaml({setup.sim, p.setup.tracker, p.setup.quantizer, p.setup.som, setup.train}) !=
+            learning::trainSetupToYaml(setup)) {
+          std::cerr << "train: --init " << init << ": its recorded tracker, quantizer and som parameters are used (they "
+                    << "define its states), not those of the config files\n";
+        }
+        setup.tracker = p.setup.tracker;
+        setup.quantizer = p.setup.quantizer;
+        setup.som = p.setup.som;
+      }
+      setup.sim.seed = setup.train.seed;  // one seed for everything, as in a fresh run
+      r.policy = std::move(p.loaded.policy);
+      if (!r.policy->learnsOnline()) {
+        throw cli::UsageError("--init " + init + " holds a " + r.policy->kind() + " policy, which this learner does not "
+                              "continue; --learner " + r.policy->kind() + " --init " + init + " starts from its weights");
+      }
+      r.map = r.policy->map();
+      init_kind = r.policy->kind();
+      const learning::Perception prototype(setup.tracker, sonar::SonarQuantizer(r.map, setup.quantizer));
+      progress("train: continuing the " + init_kind + " policy of " + init);
+      const auto t0 = std::chrono::steady_clock::now();
+      learning::learn(setup, prototype, *r.policy, r.log, r.summary, progress, &g_stop);
+      r.summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      r = learning::train(setup, progress, &g_stop);
+    }
     const learning::TrainSummary& s = r.summary;
     nlohmann::json summary = r.log.summary();
     summary.update({{"steps", s.steps},
@@ -172,6 +211,8 @@ int main(int argc, char** argv) {
                     {"seed", setup.train.seed},
                     {"workers", setup.train.workers},
                     {"batch", setup.train.batchSize()}});
+    if (args.has("init")) summary.update({{"init", args.str("init")}, {"init_kind", init_kind}});
+    if (args.has("profile")) summary["profile"] = args.str("profile");
     writeFileAtomically(out + "/learning_curve.csv", r.log.curveCsv());
     const std::string plot = cli::shareDir() + "/../../lib/yamabico_rl/yamabico_plot";
     struct stat st;
