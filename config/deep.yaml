@@ -1,5 +1,7 @@
-# Parameters of the deep Q-learner (yamabico_train_deep). The simulator and the tracker come from
-# sim.yaml and tracker.yaml beside this file. docs/DEEP.md reports what each option did, measured.
+# Parameters of the deep Q-learner (`./yamabico train --learner deep`; `--set KEY=VALUE` overrides one, e.g.
+# --set dqn/n_step=10). The simulator, the tracker and the quantizer come from sim.yaml, tracker.yaml and
+# quantizer.yaml beside this file (with --profile, their profiles' overlays). docs/DEEP.md reports what each
+# option did, measured on the validation sets; the values here are the configuration chosen there.
 # Units in brackets; an unknown key or an out-of-range value stops the tool with a message naming it.
 
 observation:                  # what the network sees: only the robot's own sensors
@@ -7,21 +9,22 @@ observation:                  # what the network sees: only the robot's own sens
   target: true                # the tracker's measures: visible, centre x/y, box width/height, area, size
                               # measure, lost left/right (the side the target was lost on)
   actions: true               # per frame, the action that led to it (one-hot over the 9)
-  history: "1,2,3"            # [decisions] lags of the earlier frames stacked beside the current one ("": none)
-  memory: false               # where the target was seen last (centre x, size), how long ago, seen yet
+  history: "1,2,4,8"          # [decisions] lags of the earlier frames stacked beside the current one ("": none)
+  memory: true                # where the target was seen last (centre x, size), how long ago, seen yet
   memory_horizon: 60.0        # [decisions] "how long ago" reaches 1 after this many
   elapsed: false              # decisions so far / the episode's limit
-  image: false                # a downsampled colour camera image (current frame), B, G, R / 255
+  image: false                # a downsampled colour camera image (current frame), B, G, R / 255; a model with
+                              # it runs in the trainer only (the decision loop's observations carry no image)
   image_width: 16             # [px]
   image_height: 12            # [px]
 
 network:
-  hidden: "256,256"           # hidden layer widths (ReLU), comma-separated
+  hidden: "128,128"           # hidden layer widths (ReLU), comma-separated
   dueling: false              # value and advantage heads (Wang et al. 2016)
 
 dqn:
   gamma: 0.99                 # discount per control period (a decision of k periods: gamma^k)
-  n_step: 3                   # multi-step returns over n decisions (1: one-step Q-learning)
+  n_step: 20                  # multi-step returns over n decisions (1: one-step Q-learning)
   double_q: true              # double Q-learning: the online network picks the next action, the target values it
   target_update: 2000         # gradient steps between copies to the target network (0: soft updates with tau)
   tau: 0.005                  # soft target update rate (target_update 0)
@@ -31,10 +34,10 @@ dqn:
   lr_end: -1.0                # < 0: lr throughout; else the rate falls linearly to lr_end over train/max_decisions
   adam_eps: 0.0001            # Adam epsilon
   grad_clip: 10.0             # largest gradient norm (0: no clipping)
-  batch: 64                   # transitions per gradient step
+  batch: 128                  # transitions per gradient step
   replay_capacity: 200000     # transitions kept (all environments)
   learning_starts: 5000       # decisions collected before the first gradient step
-  train_every: 4.0            # decisions collected per gradient step
+  train_every: 32.0           # decisions collected per gradient step
   prioritized: false          # prioritised replay (Schaul et al. 2016)
   per_alpha: 0.6              # its priority exponent
   per_beta: 0.4               # its importance-sampling exponent at the start (annealed to 1 at the end)
@@ -42,8 +45,9 @@ dqn:
   exploration: epsilon        # epsilon (epsilon-greedy) or boltzmann (softmax over Q / temperature)
   eps_start: 1.0              # epsilon (or temperature) at the start
   eps_end: 0.02               # after the decay
-  eps_decay: 200000           # [decisions] of the linear decay
-  action_repeat: 1            # control periods one decision lasts (0.2 s each)
+  eps_decay: 150000           # [decisions] of the linear decay
+  action_repeat: 1            # control periods one decision lasts (0.2 s each); the decision loop (evaluate,
+                              # q_policy) runs only 1
   reverse_actions: false      # false: Bw/Bw, Bw/St, St/Bw are never chosen (as the table's learning/reverse_actions)
   timeout_terminal: true      # a timeout ends in a state of value 0 (as the table's learning/timeout_terminal)
 
@@ -52,9 +56,17 @@ train:
   envs: 8                     # simulated robots collecting in lockstep (the result depends on it)
   threads: 1                  # collector threads beside the learner's (0: one thread does both; the result
                               # does not depend on it)
+  learner_threads: 1          # threads of one gradient step (2: the batch in halves on two threads; slower
+                              # on a loaded 2-core machine, docs/DEEP.md)
   round_decisions: 16         # decisions per environment between two hand-overs of the weights
-  max_decisions: 1500000      # stop after this many decisions (an count, not wall time, keeps a run reproducible)
-  max_seconds: 600.0          # [s] wall-time limit (a safety net)
+  max_decisions: 1600000      # stop after this many decisions (a count, not wall time, keeps a run reproducible)
+  max_seconds: 1800.0         # [s] wall-time limit (a safety net: it makes the run depend on the machine)
   window: 100                 # episodes in the moving success window (progress, summary)
   between_share: -1.0         # share of training scenarios with the obstacle in the way (< 0: sim.yaml's)
   progress_interval: 2.0      # [s] between progress lines on stderr
+  check_every: 200000         # [decisions] between greedy checks of the network on scenarios of its own
+                              # stream (never an evaluation set); the best-checked network is kept (0: none,
+                              # the last one is kept)
+  check_from: 800000          # [decisions] before the first check
+  check_episodes: 200         # scenarios of a check
+  check_between_share: -1.0   # their share with the obstacle in the way (< 0: as training)

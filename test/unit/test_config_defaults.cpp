@@ -9,6 +9,7 @@
 #include <string>
 
 #include "yamabico_rl/common/yaml_params.h"
+#include "yamabico_rl/learning/deep/deep_config.h"
 #include "yamabico_rl/learning/trainer.h"
 #include "yamabico_rl/ros/base_emulator_ros.h"
 #include "yamabico_rl/ros/base_ros.h"
@@ -86,7 +87,8 @@ TEST(ConfigDefaults, TheCodesDefaultsAreTheShippedFilesValues) {
                           differences<QuantizerRosConfig>("quantizer.yaml") + differences<sonar::SomConfig>("som.yaml") +
                           differences<learning::TrainConfig>("train.yaml") + differences<PolicyRosConfig>("policy.yaml") +
                           differences<BaseRosConfig>("base.yaml") + differences<EmulatorNode>("base_emulator.yaml") +
-                          differences<ExplorerRosConfig>("explorer.yaml");
+                          differences<ExplorerRosConfig>("explorer.yaml") +
+                          differences<learning::deep::DeepConfig>("deep.yaml");
   EXPECT_EQ(all, "") << "the shipped files and the code disagree:\n" << all;
 }
 

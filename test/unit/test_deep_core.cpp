@@ -247,6 +247,7 @@ TEST(DeepReplay, SamplingIsDeterministicForItsRng) {
 TEST(DeepEncoder, LayoutNamesAndStacksTheHistory) {
   ObservationConfig c;
   c.history = "1,3";
+  c.memory = false;
   ObservationEncoder enc(c, 2.5, 300);
   EXPECT_EQ(enc.size(), 3 * (7 + 9 + 9));
   EXPECT_EQ(enc.layout().names[0], "sonar_0@t");
@@ -335,6 +336,7 @@ TEST(DeepEncoder, TheImageIsShrunkAndAMissingOneCounted) {
   c.sonar = false;
   c.target = false;
   c.actions = false;
+  c.memory = false;
   c.image = true;
   c.image_width = 4;
   c.image_height = 2;
@@ -495,6 +497,8 @@ TEST(DeepModelFile, TruncatedOrCorruptFilesAreRefusedWhole) {
 TEST(DeepModelFile, AModelOfAnotherLayoutIsRefused) {
   DeepSetup s = defaultSetup();
   s.deep.network.hidden = "8";
+  s.deep.observation.memory = false;  // the frames alone: one frame fewer is the layout's end
+  s.deep.observation.history = "1,2,3";
   const DeepModel m = modelFor(s, 4);
   DeepSetup other = s;
   other.deep.observation.history = "1,2";  // one frame fewer

@@ -20,9 +20,9 @@ struct ObservationConfig {
   bool sonar = true;            //!< the 7 front sonar ranges as read (max range: no echo)
   bool target = true;           //!< the tracker's continuous measures (visible, centre, box, area, size, lost side)
   bool actions = true;          //!< per frame, the action that led to it (one-hot)
-  bool memory = false;          //!< where the target was last seen (centre x, size) and how long ago
+  bool memory = true;           //!< where the target was last seen (centre x, size) and how long ago
   bool elapsed = false;         //!< the episode's elapsed time, as a share of the time limit
-  std::string history = "1,2,3";//!< lags [decisions] of the earlier frames stacked beside the current one ("": none)
+  std::string history = "1,2,4,8";//!< lags [decisions] of the earlier frames stacked beside the current one ("": none)
   bool image = false;           //!< a downsampled colour camera image (current frame only)
   int image_width = 16;         //!< [px] of the downsampled image
   int image_height = 12;        //!< [px]
@@ -48,7 +48,7 @@ struct ObservationConfig {
 
 /** @brief The Q network: a multilayer perceptron over the encoded observation. */
 struct NetworkConfig {
-  std::string hidden = "256,256";  //!< hidden layer widths, comma-separated
+  std::string hidden = "128,128";  //!< hidden layer widths, comma-separated
   bool dueling = false;            //!< value and advantage streams (Wang et al. 2016)
 
   template <class V>
@@ -63,7 +63,7 @@ struct NetworkConfig {
 /** @brief The update rule: DQN with its usual parts, each switchable. */
 struct DqnConfig {
   double gamma = 0.99;             //!< discount per control period (a decision of k periods: gamma^k)
-  int n_step = 3;                  //!< multi-step returns over n decisions (1: one-step)
+  int n_step = 20;                 //!< multi-step returns over n decisions (1: one-step)
   bool double_q = true;            //!< double Q-learning: the online net picks, the target net values
   int target_update = 2000;        //!< gradient steps between hard target-net copies (0: soft, tau)
   double tau = 0.005;              //!< soft target update rate when target_update is 0
@@ -73,10 +73,10 @@ struct DqnConfig {
   double lr_end = -1.0;            //!< < 0: lr throughout; else the rate falls linearly to it over the run's decisions
   double adam_eps = 1e-4;          //!< Adam epsilon
   double grad_clip = 10.0;         //!< max gradient norm (0: no clipping)
-  int batch = 64;                  //!< transitions per gradient step
+  int batch = 128;                 //!< transitions per gradient step
   long long replay_capacity = 200000; //!< transitions kept
   long long learning_starts = 5000;//!< decisions collected before the first gradient step
-  double train_every = 4.0;        //!< decisions collected per gradient step
+  double train_every = 32.0;       //!< decisions collected per gradient step
   bool prioritized = false;        //!< prioritised replay (Schaul et al. 2016)
   double per_alpha = 0.6;          //!< priority exponent
   double per_beta = 0.4;           //!< importance-sampling exponent at the start (annealed to 1)
@@ -84,7 +84,7 @@ struct DqnConfig {
   std::string exploration = "epsilon"; //!< epsilon (epsilon-greedy) or boltzmann
   double eps_start = 1.0;          //!< epsilon (or temperature) at the start
   double eps_end = 0.02;           //!< at the end of the decay
-  long long eps_decay = 200000;    //!< decisions over which it decays linearly
+  long long eps_decay = 150000;    //!< decisions over which it decays linearly
   int action_repeat = 1;           //!< control periods one decision lasts
   bool reverse_actions = false;    //!< false: Bw/Bw, Bw/St, St/Bw are never chosen (LearnConfig's option)
   bool timeout_terminal = true;    //!< a timeout ends in a state of value 0 (LearnConfig's option)
@@ -132,13 +132,13 @@ struct DeepTrainConfig {
   int threads = 1;                   //!< threads stepping them beside the learner's (the result does not depend on it)
   int learner_threads = 1;           //!< threads of a gradient step (2: the batch in halves; see DqnLearner)
   int round_decisions = 16;          //!< decisions per environment between two parameter hand-overs
-  long long max_decisions = 1500000; //!< stop after this many decisions (all environments)
-  double max_seconds = 600.0;        //!< [s] wall-time limit (a safety net; stop by decisions for reproducibility)
+  long long max_decisions = 1600000; //!< stop after this many decisions (all environments)
+  double max_seconds = 1800.0;       //!< [s] wall-time limit (a safety net; stop by decisions for reproducibility)
   int window = 100;                  //!< episodes in the moving success window
   double between_share = -1.0;       //!< share of training scenarios with the obstacle in the way (< 0: the simulator's)
   double progress_interval = 2.0;    //!< [s] between progress lines
-  long long check_every = 0;         //!< decisions between greedy checks of the network (0: none; the last network is kept)
-  long long check_from = 0;          //!< decisions before the first check
+  long long check_every = 200000;    //!< decisions between greedy checks of the network (0: none; the last network is kept)
+  long long check_from = 800000;     //!< decisions before the first check
   int check_episodes = 200;          //!< scenarios of a check (their own random stream, not an evaluation set)
   double check_between_share = -1.0; //!< their share with the obstacle in the way (< 0: as training)
 

@@ -3,8 +3,8 @@
  * @file deep_setup.h
  * @brief What the deep learner runs on (the simulator, the tracker, the quantizer the node graph runs beside
  * it, the learner's own config), read from the package's config files and written into a deep policy as its
- * configuration: the sections of the table's config.yaml (sim, tracker, quantizer, som, train; train's
- * learning/* is the deep policy's decision structure, deepDecisionConfig()) and deep.
+ * configuration: the sections of the table's config.yaml (sim, tracker, quantizer, som, train, whose
+ * learning section is the deep policy's decision structure, deepDecisionConfig()) and deep.
  */
 #include <string>
 
