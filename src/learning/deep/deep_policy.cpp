@@ -155,11 +155,18 @@ DeepPolicy::DeepPolicy(DeepModel model, sonar::KohonenMap map) : model_(std::mov
   const DeepPerception perception(setup_.sim, setup_.tracker, setup_.deep.observation,
                                   decisionLimit(setup_.sim, setup_.deep.dqn));
   checkLayout(model_.layout, perception.layout(), "the deep model");
-  DeepController probe(model_, setup_);  // refuses what the decision loop cannot run (image, action_repeat)
 }
 
 void DeepPolicy::configure(const LearnConfig& learn) {
   learn.check();
+  if (setup_.deep.observation.image || setup_.deep.dqn.action_repeat != 1) {
+    // what the decision loop cannot run (the trainer can): refused before anything acts
+    try {
+      DeepController probe(model_, setup_);
+    } catch (const ModelError& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
   if (learn.repeat_until_change) {
     throw std::invalid_argument("a deep policy decides every control period: learning/repeat_until_change must be "
                                 "false (the policy's recorded config.yaml has it so)");

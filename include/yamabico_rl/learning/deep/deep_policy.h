@@ -75,7 +75,11 @@ class DeepPolicy : public Policy {
   DeepPolicy(DeepModel model, sonar::KohonenMap map);
 
   std::string kind() const override { return kDeepKind; }
-  /** @brief Refuses (std::invalid_argument) a decision structure that holds actions: the network decides every period. */
+  /**
+   * @brief Refuses (std::invalid_argument) a decision structure that holds actions (the network decides every
+   * period), and a model the decision loop cannot run (one that looks at the camera image, or decides every
+   * k > 1 periods: the trainer runs those).
+   */
   void configure(const LearnConfig& learn) override;
   void checkFits(const StateSpace& space) const override;
   /** @brief Greedy or Boltzmann at mode.temperature; mode.explore is refused (no online learning). */
