@@ -29,7 +29,7 @@ const char* const kMap = "som_85f4c04002c44f9b.map";
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string dir = [] {
     const std::string d = yamabico_fuzz::scratchDir() + "/policy";
-    const std::string map = yamabico_fuzz::readFile(std::string(YAMABICO_SOURCE_DIR) + "/config/policies/default/" + kMap);
+    const std::string map = yamabico_fuzz::readFile(std::string(YAMABICO_SOURCE_DIR) + "/config/policies/paper/" + kMap);
     yamabico_fuzz::check(!map.empty(), "the shipped policy's map is readable");
     if (std::system(("mkdir -p '" + d + "'").c_str()) != 0) std::abort();
     yamabico_fuzz::writeFile(d + "/" + kMap, reinterpret_cast<const uint8_t*>(map.data()), map.size());

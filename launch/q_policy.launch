@@ -9,7 +9,7 @@
      table it last saved in save_dir (scripts/q_policy_resume; saved every save_period seconds). -->
 <launch>
   <arg name="mode" default="execute" doc="execute (greedy) or learn"/>
-  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory; empty: learn from zero"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory of either kind (default: the deep policy; config/policies/paper: the paper's table); empty: learn from zero"/>
   <arg name="map" default="" doc="the quantizer's map file (required with policy:=''; else checked against the policy's)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
   <arg name="seed" default="1" doc="seeds the per-episode action sampling (and execute-mode tie breaking)"/>

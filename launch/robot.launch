@@ -25,8 +25,8 @@
   <arg name="baud" default="115200" doc="baud rate, 8N1"/>
   <arg name="camera_device" default="/dev/video0" doc="camera: a video device, a video file or an image file"/>
   <arg name="camera_rate" default="5" doc="[Hz] camera frames = decisions: 1 / control_period of the policy's training (sim.yaml)"/>
-  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR); none: learn mode from an all-zero table on map (or the default map)"/>
-  <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from the policy)"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory of either kind (./yamabico train [--learner deep] --out DIR; the default is the deep policy, config/policies/paper the paper's table); none: learn mode from an all-zero table on map (or the default map)"/>
+  <arg name="mode" default="execute" doc="execute (greedy) or learn (Boltzmann + Q update, from a table policy: policy:=$(find yamabico_rl)/config/policies/paper or none; a deep policy does not learn online)"/>
   <arg name="save_dir" default="" doc="learn mode: where the table is saved"/>
   <arg name="max_episodes" default="0" doc="learn mode: stop (and save) after this many episodes (0: train.yaml's)"/>
   <arg name="profile" default="" doc="a profile of config/profiles/ laid over the emulated world (its sim.yaml) and, in learn mode, the learning parameters (its train.yaml); continue: learning continued from a policy; empty: none"/>

@@ -24,7 +24,7 @@
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
   <arg name="record_csv" default="" doc="exploration: write the 7 front sonar ranges of every step here"/>
   <arg name="controller" default="policy" doc="policy: q_policy drives the robot; explorer: random wheel commands"/>
-  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (./yamabico train --out DIR)"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory of either kind (./yamabico train [--learner deep] --out DIR); the default is the deep policy, config/policies/paper the paper's table"/>
   <arg name="map" default="$(find yamabico_rl)/config/maps/default_12x8.map" doc="the quantizer's map with controller:=explorer"/>
   <arg name="respawn" default="true" doc="restart a node that dies (false: a dying node ends the launch)"/>
   <arg name="with_policy" value="$(eval controller == 'policy')"/>

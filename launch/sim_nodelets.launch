@@ -16,7 +16,7 @@
   <arg name="height" default="480" doc="[px] camera image height"/>
   <arg name="seed" default="1" doc="seeds the scenarios, the sensor noise and execute-mode tie breaking"/>
   <arg name="sim_config" default="$(find yamabico_rl)/config/sim.yaml" doc="simulator parameters"/>
-  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory (execute mode)"/>
+  <arg name="policy" default="$(find yamabico_rl)/config/policies/default" doc="policy directory of either kind (execute mode; default: the deep policy)"/>
   <arg name="map" default="" doc="the quantizer's map; empty: the one the policy names (its som_*.map)"/>
   <arg name="sync_tolerance" default="0.01" doc="[s] q_policy pairs halves this close (the simulator stamps both alike)"/>
   <arg name="on_missing_state" default="stop" doc="q_policy, a period without a fresh state: stop or hold"/>

@@ -76,7 +76,7 @@ class ConfigErrors(unittest.TestCase):
         print("truncated map: the launch ended after %.1f s with status %d" % (secs, status))
 
     def test_damaged_policy_ends_the_sim_bringup(self):
-        src = os.path.join(self.share, "config", "policies", "default")
+        src = os.path.join(self.share, "config", "policies", "paper")
         bad = os.path.join(self.tmp, "policy")
         shutil.copytree(src, bad)
         table = os.path.join(bad, "q_table.txt")

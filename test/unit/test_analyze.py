@@ -13,7 +13,7 @@ import tempfile
 import unittest
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "yamabico_analyze")
-SHIPPED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config", "policies", "default")
+SHIPPED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config", "policies", "paper")
 VISION = 11
 FAR = 4
 NEAR = 128

@@ -14,7 +14,7 @@ import unittest
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 SCRIPT = os.path.join(ROOT, "scripts", "yamabico_policy_search")
-SHIPPED = os.path.join(ROOT, "config", "policies", "default")
+SHIPPED = os.path.join(ROOT, "config", "policies", "paper")
 SCENARIOS = os.path.join(ROOT, "test", "data", "shipped_policy_scenarios.yaml")
 EVALUATE = os.environ.get("YAMABICO_EVALUATE", "")
 sys.path.insert(0, os.path.join(ROOT, "scripts"))

@@ -1,4 +1,4 @@
-# The configuration this deep policy was trained under (written by ./yamabico train --learner deep).
+# The configuration this policy was trained under (written by ./yamabico train).
 sim:
   physics_dt: 0.050000000000000003
   control_period: 0.20000000000000001
@@ -34,8 +34,7 @@ sim:
     fov_deg: 30
     rays: 7
     max_incidence_deg: 20
-    corner_echo_range: 2.5
-    edge_echo_range: 1
+    corner_echo_range: 0
     noise_stddev: 0
     dropout_prob: 0
   camera:
@@ -93,7 +92,7 @@ som:
     history_points: 10
     history_samples: 2000
 train:
-  seed: 1
+  seed: 4
   workers: 1
   batch: 0
   exploration_steps: 60000
@@ -112,16 +111,16 @@ train:
   learning:
     alpha: 0.20000000000000001
     alpha_min: 0
-    gamma: 0.98999999999999999
-    discount_per_period: true
-    repeat_until_change: false
-    max_repeat: 1
+    gamma: 0.90000000000000002
+    discount_per_period: false
+    repeat_until_change: true
+    max_repeat: 20
     collision_reward: 0
     step_reward: 0
     initial_q: 0
     repeat_scope: vision_zone
     replay_episodes: 0
-    lambda: 0
+    lambda: 0.94999999999999996
     timeout_terminal: true
     reverse_actions: false
     boltzmann:
@@ -131,60 +130,3 @@ train:
       spread_scaled: false
       t_floor: 0.0001
       schedule: visits
-deep:
-  observation:
-    sonar: true
-    target: true
-    actions: true
-    memory: true
-    elapsed: false
-    history: 1,2,4,8
-    image: false
-    image_width: 16
-    image_height: 12
-    memory_horizon: 60
-  network:
-    hidden: 128,128
-    dueling: false
-  dqn:
-    gamma: 0.98999999999999999
-    n_step: 20
-    double_q: true
-    target_update: 2000
-    tau: 0.0050000000000000001
-    huber: true
-    huber_delta: 1
-    lr: 0.00050000000000000001
-    lr_end: -1
-    adam_eps: 0.0001
-    grad_clip: 10
-    batch: 128
-    replay_capacity: 200000
-    learning_starts: 5000
-    train_every: 32
-    prioritized: false
-    per_alpha: 0.59999999999999998
-    per_beta: 0.40000000000000002
-    per_eps: 0.001
-    exploration: epsilon
-    eps_start: 1
-    eps_end: 0.02
-    eps_decay: 150000
-    action_repeat: 1
-    reverse_actions: false
-    timeout_terminal: true
-  train:
-    seed: 1
-    envs: 8
-    threads: 1
-    learner_threads: 1
-    round_decisions: 16
-    max_decisions: 1600000
-    max_seconds: 1800
-    window: 100
-    between_share: -1
-    progress_interval: 2
-    check_every: 200000
-    check_from: 800000
-    check_episodes: 200
-    check_between_share: -1
