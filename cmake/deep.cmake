@@ -15,6 +15,7 @@ yamabico_add_program(yamabico_bench_deep src/tools/bench_deep.cpp yamabico_deep)
 # The encoder, replay, forward pass, model file, policy directory and the kind's loader (no libtorch); the
 # learner's multi-step targets, target network, determinism and the trainer.
 yamabico_add_gtest(test_deep_core test/unit/test_deep_core.cpp yamabico_learning)
+yamabico_add_gtest(test_deep_policy_dir test/unit/test_deep_policy_dir.cpp yamabico_learning)
 yamabico_add_gtest(test_deep_learner test/unit/test_deep_learner.cpp yamabico_deep)
 # The shipped deep policy through the node graph, scenario by scenario as evaluate (the table's test script).
 yamabico_add_rostest(test/ros/shipped_deep_policy.test NEEDS ${YAMABICO_GRAPH} yamabico_evaluate)
