@@ -11,7 +11,9 @@
 // and its size measure within --tolerance-size (a fraction of the height). The vision state then
 // equals the true state, or differs only where the truth lies within that tolerance of a threshold;
 // the strict state agreement is reported beside it. Report on the held-out split; the tuning split is
-// for developing the tracker. --calibrate K first runs the colour calibration (vision/
+// for developing the tracker. Frame i of a split is drawn from streamSeed(S, i, stream of the split),
+// S = --seed (default 1): the held-out frames of another seed (--seed 2, ...) are a fresh held-out set,
+// disjoint from seed 1's, with the same held-out materials. --calibrate K first runs the colour calibration (vision/
 // colour_calibration.h) on K tuning-split frames with the target well in view, each with the middle
 // half of the target's box as the ROI a user would draw, and measures with the calibrated bounds (with
 // --paint: a target in a colour the shipped box misses). Progress on stderr; the last line of stdout
@@ -48,7 +50,7 @@ static const char* kUsage =
     "                             [--tolerance-x X] [--tolerance-size S]\n"
     "  --split S       held-out (default: report on it) or tuning (develop on it)\n"
     "  --frames N      frames (default 3000)\n"
-    "  --seed S        seed of the split's frames (default 1)\n"
+    "  --seed S        seed of the split's frames (default 1; another seed: a fresh set of that split)\n"
     "  --width/--height  image size (default 320x240)\n"
     "  --config FILE   tracker parameters for both pipelines (default config/tracker.yaml)\n"
     "  --paint B,G,R   paint every target this colour instead of the split's paints\n"
