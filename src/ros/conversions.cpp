@@ -265,15 +265,23 @@ visualization_msgs::Marker motorsMarker(bool enabled, const std::string& frame, 
   return m;
 }
 
-PolicyStatus toStatusMsg(const learning::AgentStep& st, const learning::OnlineAgent& agent, const std::string& mode) {
-  using Role = learning::AgentStep::Role;
-  const learning::Policy& policy = agent.policy();
+namespace {
+/** The action values of a step: the ones its decision used, else the policy's for its state. */
+void stepActionValues(const learning::AgentStep& st, const learning::OnlineAgent& agent, double* q) {
+  if (agent.lastActionValues(q)) return;
   learning::Observation obs;
   obs.vision = st.vision;
   obs.sonar = st.sonar;
   obs.state = st.state;
+  agent.policy().actionValues(obs, q);
+}
+}  // namespace
+
+PolicyStatus toStatusMsg(const learning::AgentStep& st, const learning::OnlineAgent& agent, const std::string& mode) {
+  using Role = learning::AgentStep::Role;
+  const learning::Policy& policy = agent.policy();
   double q[learning::kNumActions];
-  if (!agent.lastActionValues(q)) policy.actionValues(obs, q);
+  stepActionValues(st, agent, q);
   const learning::EpisodeLog& log = agent.log();
   const learning::AgentCounters& c = agent.counters();
   PolicyStatus m;
@@ -313,12 +321,8 @@ visualization_msgs::Marker policyMarker(const learning::AgentStep& st, const lea
                                         const std::string& mode, double height) {
   using Role = learning::AgentStep::Role;
   const learning::Policy& policy = agent.policy();
-  learning::Observation obs;
-  obs.vision = st.vision;
-  obs.sonar = st.sonar;
-  obs.state = st.state;
   double q[learning::kNumActions];
-  if (!agent.lastActionValues(q)) policy.actionValues(obs, q);
+  stepActionValues(st, agent, q);
   const unsigned allowed = policy.actionMask();
   visualization_msgs::Marker mk;
   mk.header.stamp = toRosTime(st.stamp);
