@@ -31,7 +31,7 @@ dqn:
   huber: true                 # Huber loss (false: squared error)
   huber_delta: 1.0            # Huber threshold
   lr: 0.0005                  # Adam learning rate
-  lr_end: -1.0                # < 0: lr throughout; else the rate falls linearly to lr_end over train/max_decisions
+  lr_end: 0.0001              # < 0: lr throughout; else the rate falls linearly to lr_end over train/max_decisions
   adam_eps: 0.0001            # Adam epsilon
   grad_clip: 10.0             # largest gradient norm (0: no clipping)
   batch: 128                  # transitions per gradient step
@@ -64,9 +64,9 @@ train:
   window: 100                 # episodes in the moving success window (progress, summary)
   between_share: -1.0         # share of training scenarios with the obstacle in the way (< 0: sim.yaml's)
   progress_interval: 2.0      # [s] between progress lines on stderr
-  check_every: 200000         # [decisions] between greedy checks of the network on scenarios of its own
+  check_every: 100000         # [decisions] between greedy checks of the network on scenarios of its own
                               # stream (never an evaluation set); the best-checked network is kept (0: none,
                               # the last one is kept)
-  check_from: 800000          # [decisions] before the first check
-  check_episodes: 200         # scenarios of a check
-  check_between_share: -1.0   # their share with the obstacle in the way (< 0: as training)
+  check_from: 600000          # [decisions] before the first check
+  check_episodes: 500         # scenarios of a check
+  check_between_share: 0.7    # their share with the obstacle in the way (< 0: as training)

@@ -65,6 +65,8 @@ tracker:
   min_area: 0.00050000000000000001
   subsample: 0
   size_min_row_pixels: 2
+  merge_gap: 0.29999999999999999
+  merge_overlap: 0.59999999999999998
   position_left_max: 0.33333333333333331
   position_right_min: 0.66666666666666663
   size_medium_min: 0.35999999999999999
@@ -93,7 +95,7 @@ som:
     history_points: 10
     history_samples: 2000
 train:
-  seed: 1
+  seed: 3
   workers: 1
   batch: 0
   exploration_steps: 60000
@@ -155,7 +157,7 @@ deep:
     huber: true
     huber_delta: 1
     lr: 0.00050000000000000001
-    lr_end: -1
+    lr_end: 0.0001
     adam_eps: 0.0001
     grad_clip: 10
     batch: 128
@@ -174,7 +176,7 @@ deep:
     reverse_actions: false
     timeout_terminal: true
   train:
-    seed: 1
+    seed: 3
     envs: 8
     threads: 1
     learner_threads: 1
@@ -184,7 +186,7 @@ deep:
     window: 100
     between_share: -1
     progress_interval: 2
-    check_every: 200000
-    check_from: 800000
-    check_episodes: 200
-    check_between_share: -1
+    check_every: 100000
+    check_from: 600000
+    check_episodes: 500
+    check_between_share: 0.69999999999999996

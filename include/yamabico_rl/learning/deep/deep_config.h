@@ -70,7 +70,7 @@ struct DqnConfig {
   bool huber = true;               //!< Huber loss (false: squared error)
   double huber_delta = 1.0;        //!< Huber threshold
   double lr = 5e-4;                //!< Adam learning rate
-  double lr_end = -1.0;            //!< < 0: lr throughout; else the rate falls linearly to it over the run's decisions
+  double lr_end = 0.0001;          //!< < 0: lr throughout; else the rate falls linearly to it over the run's decisions
   double adam_eps = 1e-4;          //!< Adam epsilon
   double grad_clip = 10.0;         //!< max gradient norm (0: no clipping)
   int batch = 128;                 //!< transitions per gradient step
@@ -137,10 +137,10 @@ struct DeepTrainConfig {
   int window = 100;                  //!< episodes in the moving success window
   double between_share = -1.0;       //!< share of training scenarios with the obstacle in the way (< 0: the simulator's)
   double progress_interval = 2.0;    //!< [s] between progress lines
-  long long check_every = 200000;    //!< decisions between greedy checks of the network (0: none; the last network is kept)
-  long long check_from = 800000;     //!< decisions before the first check
-  int check_episodes = 200;          //!< scenarios of a check (their own random stream, not an evaluation set)
-  double check_between_share = -1.0; //!< their share with the obstacle in the way (< 0: as training)
+  long long check_every = 100000;    //!< decisions between greedy checks of the network (0: none; the last network is kept)
+  long long check_from = 600000;     //!< decisions before the first check
+  int check_episodes = 500;          //!< scenarios of a check (their own random stream, not an evaluation set)
+  double check_between_share = 0.7;  //!< their share with the obstacle in the way (< 0: as training)
 
   template <class V>
   void visit(V& v) {
