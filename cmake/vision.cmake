@@ -16,6 +16,7 @@ yamabico_add_program(yamabico_bench_camera src/tools/bench_camera.cpp yamabico_v
 
 yamabico_add_gtest(test_blob_tracker test/unit/test_blob_tracker.cpp yamabico_vision ${OpenCV_LIBS})
 yamabico_add_gtest(test_blob_tracker_pieces test/unit/test_blob_tracker_pieces.cpp yamabico_vision ${OpenCV_LIBS})
+yamabico_add_gtest(test_highlight_edge test/unit/test_highlight_edge.cpp yamabico_vision ${OpenCV_LIBS})
 yamabico_add_gtest(test_camera_like_scene test/unit/test_camera_like_scene.cpp yamabico_vision ${OpenCV_LIBS})
 yamabico_add_gtest(test_image_input test/unit/test_image_input.cpp yamabico_vision ${OpenCV_LIBS})
 yamabico_add_gtest(test_colour_calibration test/unit/test_colour_calibration.cpp yamabico_vision yamabico_common

@@ -1,7 +1,5 @@
 #include "yamabico_rl/vision/blob_tracker.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -10,6 +8,8 @@
 #include <stdexcept>
 
 #include "yamabico_rl/common/params.h"
+#include "yamabico_rl/vision/highlight_edge.h"
+#include "yamabico_rl/vision/luma_edge.h"
 
 namespace yamabico_rl {
 namespace vision {
@@ -45,18 +45,23 @@ void normaliseDetection(Detection& d) {
   d.bbox_norm = cv::Rect2d(d.bbox.x / w, d.bbox.y / h, d.bbox.width / w, d.bbox.height / h);
 }
 
-int sizeHeight(const int* counts, int rows, int min_row_pixels) {
+RowRange sizeRows(const int* counts, int rows, int min_row_pixels) {
   int widest = 0;
   for (int i = 0; i < rows; ++i) widest = std::max(widest, counts[i]);
   const int q = widest < 4 * min_row_pixels ? 1 : min_row_pixels;
-  int first = -1, last = -1;
+  RowRange r{-1, -2};
   for (int i = 0; i < rows; ++i) {
     if (counts[i] >= q) {
-      if (first < 0) first = i;
-      last = i;
+      if (r.top < 0) r.top = i;
+      r.bottom = i;
     }
   }
-  return first < 0 ? 0 : last - first + 1;
+  return r;
+}
+
+int sizeHeight(const int* counts, int rows, int min_row_pixels) {
+  const RowRange r = sizeRows(counts, rows, min_row_pixels);
+  return r.top < 0 ? 0 : r.bottom - r.top + 1;
 }
 
 void checkTrackerImage(const cv::Mat& image) {
@@ -68,40 +73,11 @@ void checkTrackerImage(const cv::Mat& image) {
   }
 }
 
-namespace {
-/** Largest component (first of equals) among labels 1..n-1, or 0. */
-int largestComponent(const cv::Mat& stats, int n) {
-  int best = 0, best_area = 0;
-  for (int i = 1; i < n; ++i) {
-    const int a = stats.at<int>(i, cv::CC_STAT_AREA);
-    if (a > best_area) {
-      best_area = a;
-      best = i;
-    }
-  }
-  return best;
-}
-
-Detection fromStats(const cv::Mat& stats, const cv::Mat& centroids, int label, int min_area_px, int w, int h) {
-  Detection d;
-  d.image_width = w;
-  d.image_height = h;
-  if (label > 0 && stats.at<int>(label, cv::CC_STAT_AREA) >= min_area_px) {
-    const int* s = stats.ptr<int>(label);
-    d.visible = true;
-    d.area = s[cv::CC_STAT_AREA];
-    d.bbox = cv::Rect(s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]);
-    d.cx = centroids.at<double>(label, 0);
-    d.cy = centroids.at<double>(label, 1);
-  }
-  normaliseDetection(d);
-  return d;
-}
-
 int minAreaPixelsFor(const TrackerConfig& c, int width, int height) {
   return std::max(1, static_cast<int>(std::lround(c.min_area * static_cast<double>(width) * height)));
 }
 
+namespace {
 inline uint32_t packPixel(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) | (static_cast<uint32_t>(p[2]) << 16);
 }
@@ -393,7 +369,7 @@ Detection BlobTracker::detectFull(const cv::Mat& image, Encoding e) {
       if (p >= 0) accs_[p].addRun(pixel_runs_[i].row, pixel_runs_[i].x0, pixel_runs_[i].x1);
     }
   }
-  return finish(w, h);
+  return finish(image, e);
 }
 
 namespace {
@@ -560,7 +536,7 @@ Detection BlobTracker::detectCoarse(const cv::Mat& image, Encoding e, int k) {
     rowsFor(accs_[j], static_cast<int>(j) + 1, h);
     growFrom(image, e, k, grow[j], static_cast<uint8_t>(j + 1), accs_[j]);
   }
-  return finish(w, h);
+  return finish(image, e);
 }
 
 bool BlobTracker::fringeLike(const Accum& a, int width) const {
@@ -574,7 +550,8 @@ bool BlobTracker::fringeLike(const Accum& a, int width) const {
   return a.max_y - a.min_y < 3 || 10 * a.n < 4 * extent;
 }
 
-Detection BlobTracker::finish(int w, int h) {
+Detection BlobTracker::finish(const cv::Mat& image, Encoding e) {
+  const int w = image.cols, h = image.rows;
   // Pieces: the candidates of at least min_area, the largest first (candidate order among equals);
   // with merging, not the thin lines, slivers and rings that colour fringes and JPEG ringing make.
   const bool merge = config_.merge_gap > 0.0;
@@ -613,41 +590,18 @@ Detection BlobTracker::finish(int w, int h) {
       all.add(accs_[piece_acc_[p]]);
       ++count;
     }
+    const TargetRows rows{all.min_y, all.max_y, all.rows, all.row_x0, all.row_x1};
+    // A highlight stripe between the target's colour and the image border is the target's surface.
+    if (merge) carryAcrossBorderHighlight(image, rows);
     all.toDetection(d, config_.size_min_row_pixels, merge);
+    if (merge) {  // the size's top and bottom rows where the luma steps (JPEG's chroma bleeds beyond)
+      RowRange span = sizeRows(all.rows + all.min_y, d.bbox.height, config_.size_min_row_pixels);
+      span = lumaSizeRows(image, e, threshold_, rows, RowRange{span.top + all.min_y, span.bottom + all.min_y});
+      d.size_height = span.bottom - span.top + 1;
+    }
     d.pieces = count;
   }
   normaliseDetection(d);
-  return d;
-}
-
-// ---------------------------------------------------------------------------------------------------------
-// PlainHsvTracker
-
-PlainHsvTracker::PlainHsvTracker(TrackerConfig config) { setConfig(std::move(config)); }
-
-void PlainHsvTracker::setConfig(TrackerConfig config) {
-  config.check();
-  config_ = std::move(config);
-}
-
-Detection PlainHsvTracker::detect(const cv::Mat& image, Encoding encoding) {
-  checkTrackerImage(image);
-  cv::cvtColor(image, hsv_, encoding == Encoding::Bgr8 ? cv::COLOR_BGR2HSV : cv::COLOR_RGB2HSV);
-  cv::inRange(hsv_, cv::Scalar(config_.hue_min, config_.sat_min, config_.val_min),
-              cv::Scalar(config_.hue_max, config_.sat_max, config_.val_max), mask_);
-  const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
-  const int best = largestComponent(stats_, n);
-  Detection d =
-      fromStats(stats_, centroids_, best, minAreaPixelsFor(config_, image.cols, image.rows), image.cols, image.rows);
-  if (d.visible) {
-    row_counts_.assign(d.bbox.height, 0);
-    for (int y = 0; y < d.bbox.height; ++y) {
-      const int* l = labels_.ptr<int>(d.bbox.y + y) + d.bbox.x;
-      for (int x = 0; x < d.bbox.width; ++x) row_counts_[y] += l[x] == best;
-    }
-    d.size_height = sizeHeight(row_counts_.data(), d.bbox.height, config_.size_min_row_pixels);
-    normaliseDetection(d);
-  }
   return d;
 }
 

@@ -16,7 +16,10 @@
  * rightmost pixel (so a highlight stripe or a thin pole inside it does not pull the centre aside);
  * area, box and size are those of its pixels. A single blob with one run of the colour per row (the
  * simulator's target unless the obstacle stands in front of its middle) gives exactly the plain
- * pipeline's numbers. See docs/TRACKER.md.
+ * pipeline's numbers. With merging on, two camera effects are taken into account besides: a highlight
+ * stripe between the target's colour and the image border is carried into its rows (highlight_edge.h),
+ * and the size's top and bottom rows are those where the luma steps, not where JPEG's half-resolution
+ * colour fades out (luma_edge.h); neither changes anything on flat renderings. See docs/TRACKER.md.
  *
  * Two implementations with the same output:
  *  - BlobTracker, the fast one used by the node and the trainer. The colour test is an exact
@@ -32,7 +35,7 @@
  *    full-resolution result (in short: always on flat-coloured scenes, unless another blob of the
  *    colour comes within k pixels of the target or the target is thinner than k rows).
  *  - PlainHsvTracker, the reference: cv::cvtColor(HSV) + cv::inRange + cv::connectedComponentsWithStats
- *    at full resolution; the benchmark and the tests compare the two.
+ *    at full resolution (src/vision/plain_hsv_tracker.cpp); the benchmark and the tests compare the two.
  *
  * Size measure: the blob's height divided by the image height, where the height is the span of the
  * rows holding at least size_min_row_pixels of its pixels (so a stray noise pixel touching its top or
@@ -48,6 +51,7 @@
 #include <vector>
 
 #include "yamabico_rl/vision/colour_threshold.h"
+#include "yamabico_rl/vision/luma_edge.h"
 #include "yamabico_rl/vision/tracker_config.h"
 #include "yamabico_rl/vision/vision_state.h"
 
@@ -63,7 +67,8 @@ struct Detection {
   double cy = 0.0;           //!< [px] centroid row, the same way
   cv::Rect bbox;             //!< [px] bounding box (x, y, width, height) of the blob's pixels
   int area = 0;              //!< [px] number of pixels in the blob (all its pieces)
-  int size_height = 0;       //!< [px] span of the rows with at least size_min_row_pixels pixels (usually bbox.height)
+  int size_height = 0;       //!< [px] span of the rows with at least size_min_row_pixels pixels (usually bbox.height),
+                             //!< its ends where the luma steps (luma_edge.h; BlobTracker with merging)
   double size_measure = 0.0; //!< [-] size_height / image_height: the quantity the size state is cut on
   double cx_norm = 0.0;      //!< [-] (cx + 0.5) / image_width: 0 left edge, 1 right edge
   double cy_norm = 0.0;      //!< [-] (cy + 0.5) / image_height: 0 top edge, 1 bottom edge
@@ -80,6 +85,11 @@ void normaliseDetection(Detection& d);
  * or of all rows when the widest has fewer than 4 * min_row_pixels. `counts[i]` is row bbox.y + i.
  */
 int sizeHeight(const int* counts, int rows, int min_row_pixels);
+/** @brief The rows (indices into `counts`) whose span sizeHeight() measures; {-1, -2} when none. */
+RowRange sizeRows(const int* counts, int rows, int min_row_pixels);
+
+/** @brief Smallest blob in pixels for an image size: max(1, round(min_area * width * height)). */
+int minAreaPixelsFor(const TrackerConfig& c, int width, int height);
 
 /** @brief Image checks shared by both trackers: CV_8UC3 and not empty, else std::invalid_argument. */
 void checkTrackerImage(const cv::Mat& image);
@@ -161,8 +171,9 @@ class BlobTracker {
   /** True for a colour fringe or JPEG ringing rather than a part of the target: a line of at most
    *  3 rows, or a hollow ring or scatter, not at the image's left or right side. */
   bool fringeLike(const Accum& a, int width) const;
-  /** From the candidates in accs_: the pieces, their grouping, the target's detection. */
-  Detection finish(int w, int h);
+  /** From the candidates in accs_: the pieces, their grouping, the target's detection (its rows carried
+   *  to the image border across a highlight stripe there, highlight_edge.h). */
+  Detection finish(const cv::Mat& image, Encoding e);
 
   TrackerConfig config_;
   HsvThreshold threshold_;
