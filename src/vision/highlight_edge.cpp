@@ -88,13 +88,11 @@ int carrySide(const cv::Mat& image, const TargetRows& r, bool right, const Highl
       b = y;
       ok = ok && s.gap(y) <= max_gap && brightToBorder(s, y, lim);
     }
-    // Closed above and below by rows of the colour solidly reaching the border (or by the image's top or
-    // bottom edge, not both): the target is cut by the border there, and what lies between its colour
-    // and the border on these rows is its surface. A stretch open at the blob's own top or bottom is not
-    // carried: those are the rows of the rim's arc, with the wall or the floor beside them.
-    const bool top_edge = a == r.y0 && r.y0 == 0, bottom_edge = b == r.y1 && r.y1 == image.rows - 1;
-    const bool closed_above = a > r.y0 || top_edge, closed_below = b < r.y1 || bottom_edge;
-    if (!ok || !closed_above || !closed_below) continue;
+    // Closed above and below by rows of the colour solidly reaching the border: the target is cut by
+    // the border there, and what lies between its colour and the border on these rows is its surface.
+    // A stretch open at the blob's top or bottom (even at the image's edge) is not carried: those are
+    // the rows of the rim's arc or of a slanting side, with the wall or the floor beside them.
+    if (!ok || a == r.y0 || b == r.y1) continue;
     for (int q = a; q <= b; ++q) {
       if (!s.has(q) || s.gap(q) == 0) continue;
       s.carry(q);

@@ -8,6 +8,9 @@ namespace vision {
 
 namespace {
 
+// An edge row with fewer pixels of the colour than this share of the target's fullest row does not decide.
+constexpr double kMinEdgeRowShare = 0.25;
+
 inline int luma1000(const uint8_t* p, int ib, int ir) { return 114 * p[ib] + 587 * p[1] + 299 * p[ir]; }
 
 /** Mean luma (ITU-R BT.601, as JPEG's Y) of row y over columns [xa, xb]. */
@@ -40,8 +43,8 @@ double colourLuma(const cv::Mat& image, Encoding e, const HsvThreshold& colour, 
 /** The edge row `edge` moved inwards (dir +1: the top, -1: the bottom) past rows whose luma is nearer
  *  the background's than the target's, over columns [xa, xb]; -1 when the target's own luma cannot be
  *  read there (a highlight or a band in those columns). */
-int lumaEdge(const cv::Mat& image, Encoding e, const HsvThreshold& colour, const TargetRows& rows, int edge,
-             int dir, int xa, int xb, const LumaEdgeLimits& lim) {
+int lumaEdge(const cv::Mat& image, Encoding e, const HsvThreshold& colour, const TargetRows& rows, int full,
+             int edge, int dir, int xa, int xb, const LumaEdgeLimits& lim) {
   const int out_row = edge - 2 * dir;
   if (out_row < 0 || out_row >= image.rows) return edge;  // the target reaches the image's edge
   const double out = rowLuma(image, e, out_row, xa, xb);
@@ -49,16 +52,21 @@ int lumaEdge(const cv::Mat& image, Encoding e, const HsvThreshold& colour, const
   if (in < 0.0) return -1;
   const double step = in - out;
   if (std::fabs(step) < lim.min_step) return edge;
+  int keep_from = edge;  // the rows from here inwards stay
   for (int i = 0; i <= lim.max_trim; ++i) {
+    const int y = edge + i * dir;
+    // A row with few pixels of the colour (stray noise pixels touching the target, the tip of its rim's
+    // arc) does not decide: it goes only with a row of the background's luma inside it (JPEG's colour
+    // bleeds along the whole edge, as wide as the target).
+    if (rows.count[y] < kMinEdgeRowShare * full) continue;
     // The row's own pixels within those columns (an arc's top row is narrower than the columns), or
     // all of them when few are.
-    const int y = edge + i * dir;
-    if (rows.count[y] == 0) continue;
     int a = std::max(xa, rows.x0[y]), b = std::min(xb, rows.x1[y]);
     if (b - a + 1 < lim.min_row_pixels) a = rows.x0[y], b = rows.x1[y];
     // Few pixels (noise does not average out): the row goes only when it is the background's almost exactly.
     const double share = b - a + 1 < lim.min_row_pixels ? lim.min_share_few : lim.min_share;
-    if ((rowLuma(image, e, y, a, b) - out) / step >= share) return y;
+    if ((rowLuma(image, e, y, a, b) - out) / step >= share) return keep_from;
+    keep_from = y + dir;
   }
   return edge;
 }
@@ -86,7 +94,7 @@ RowRange lumaSizeRows(const cv::Mat& image, Encoding e, const HsvThreshold& colo
     for (int xa : {centre, centre - q, centre + q}) {
       if (xa < lo - q / 2 || xa > hi + q / 2) continue;
       xa = std::clamp(xa, lo, hi);
-      const int y = lumaEdge(image, e, colour, rows, edge, dir, xa, xa + q - 1, lim);
+      const int y = lumaEdge(image, e, colour, rows, rows.count[m], edge, dir, xa, xa + q - 1, lim);
       if (y < 0) continue;
       (k == 0 ? out.top : out.bottom) = y;
       break;

@@ -78,11 +78,10 @@ TEST_P(Sizes, HighlightStripeAtTheBorderIsTheTargetsSurface) {
   }
 }
 
-// A target cut by the border and by the image's top, the stripe running out of the image at the top: closed
-// by the rows of the colour reaching the border below it and by the image's edge, it is carried. The
-// same stripe ending at the target's own top (the wall above it) is not: those rows cannot be told from
-// the rim's arc beside the wall (a limit: the centre then stays inwards, as the plain pipeline's).
-TEST_P(Sizes, StripeRunningOutOfTheImageIsCarriedAtTheTargetsTopItIsNot) {
+// A stripe ending at the target's own top (the wall above it) is not carried, even when the target is cut
+// by the image's top there: those rows cannot be told from the rim's arc or a slanting side beside the
+// wall (a limit: the centre then stays inwards, as the plain pipeline's).
+TEST_P(Sizes, StripeOpenAtTheTargetsTopIsNotCarried) {
   for (int y0 : {0, py(0.2)}) {
     cv::Mat img = room(w(), h(), py(0.4));
     const int x0 = px(0.7), x1 = w() - 1, y1 = py(0.8);
@@ -91,8 +90,7 @@ TEST_P(Sizes, StripeRunningOutOfTheImageIsCarriedAtTheTargetsTopItIsNot) {
     box(img, w() - sw, y0, w() - 1, py(0.6), kStripe);
     const Detection d = fast(img), p = plain(img);
     ASSERT_TRUE(d.visible);
-    if (y0 == 0) EXPECT_NEAR(d.cx, boxCx(x0, x1), 0.05);
-    else EXPECT_DOUBLE_EQ(d.cx, p.cx);
+    EXPECT_DOUBLE_EQ(d.cx, p.cx) << "top " << y0;
   }
 }
 

@@ -13,8 +13,10 @@
  * the target's colour itself reaches the border on rows next to it (above or below it, where the stripe
  * fades out or covers only a part of the height), and a wall beside a target that ends before the border
  * never has the target's colour at the border. So the rows of a stretch are carried to the border only
- *  - when it lies next to (above or below) a run of at least min_closing_rows rows whose colour reaches
- *    the border (a lone such row is a noise pixel of the colour inside the stripe, and is passed over),
+ *  - when it lies between (above and below it) runs of at least min_closing_rows rows whose colour
+ *    reaches the border (a lone such row is a noise pixel of the colour inside the stripe, and is
+ *    passed over); a stretch open at the target's top or bottom, even at the image's edge, is not
+ *    carried: those are the rows of the rim's arc or of a slanting side, with the wall beside them,
  *  - when on each of its rows the gap between colour and border is narrow for the target's height in
  *    view (max_gap: the stripe is a part of a cylinder 0.8 times as wide as it is high), and
  *  - when on each of its rows the pixels between colour and border are (min_bright_share) at least
@@ -41,7 +43,7 @@ struct HighlightEdgeLimits {
   double max_gap = 0.3;       //!< [-] widest stripe between colour and border, by the target's height in view
   double min_bright = 0.8;    //!< [-] a stripe pixel's value (max of B, G, R) at least this of the colour's edge
   double min_bright_share = 0.8;  //!< [-] share of a row's stripe pixels that must be that bright
-  int min_closing_rows = 2;   //!< [px] rows reaching the border that close the stripe above or below
+  int min_closing_rows = 2;   //!< [px] rows reaching the border that close the stripe above and below
   int border_slack = 1;       //!< [px] a row "reaches" the border when its pixel is this close to it
 };
 

@@ -11,7 +11,10 @@
  * target's top and bottom are checked against the luma: over the middle half of the target's columns,
  * a row at the edge counts only when its mean luma lies at least halfway from the background's (two
  * rows beyond the edge) to the target's (its pixels of the colour three and four rows inside; when
- * fewer than half of them have it, a band or a highlight is there and nothing is changed). The span can only shrink, by at
+ * fewer than half of them have it, a band or a highlight is there and nothing is changed). A row with
+ * fewer pixels of the colour than a quarter of the target's fullest row (stray noise pixels touching
+ * it, the tip of the rim's arc) does not decide: it goes only with a wider row of the background's luma
+ * inside it, since JPEG's colour bleeds along the whole edge. The span can only shrink, by at
  * most a few rows, and only where the step between target and background is clear; a row that is all
  * target (as every row of the simulator's flat renderings is) always counts.
  */
